@@ -1,0 +1,44 @@
+"""robotschemas: the RS (Robot Schemas) model of computation of D. M. Lyons.
+
+Robot task plans written as process expressions over concurrent schema instances that
+talk through ports; every plan has a precise meaning as a port automaton.
+"""
+
+from __future__ import annotations
+
+from .errors import Diagnostic as Diagnostic
+from .errors import RSError as RSError
+from .errors import RSLimitError as RSLimitError
+from .errors import RSRuntimeError as RSRuntimeError
+from .errors import RSStaticError as RSStaticError
+from .errors import RSSyntaxError as RSSyntaxError
+from .errors import Span as Span
+from .expressions import evaluate as evaluate
+from .syntax.check import check_program as check_program
+from .syntax.parser import parse_expr as parse_expr
+from .syntax.parser import parse_program as parse_program
+from .syntax.parser import parse_term as parse_term
+from .syntax.printer import format_expr as format_expr
+from .syntax.printer import format_program as format_program
+from .syntax.printer import format_term as format_term
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Diagnostic",
+    "RSError",
+    "RSLimitError",
+    "RSRuntimeError",
+    "RSStaticError",
+    "RSSyntaxError",
+    "Span",
+    "__version__",
+    "check_program",
+    "evaluate",
+    "format_expr",
+    "format_program",
+    "format_term",
+    "parse_expr",
+    "parse_program",
+    "parse_term",
+]

@@ -1,0 +1,81 @@
+"""Helpers shared by the ``rs`` subcommands: loading files, printing diagnostics."""
+
+from __future__ import annotations
+
+import json
+import sys
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import Diagnostic, RSStaticError, RSSyntaxError, render_diagnostic
+from ..syntax import ast as A
+from ..syntax.check import CheckResult, check_program
+from ..syntax.parser import parse_program
+
+__all__ = ["CommandError", "Loaded", "emit_json", "load", "print_diagnostics", "read_text"]
+
+
+class CommandError(Exception):
+    """Stop the command with ``message`` on stderr and exit ``code``."""
+
+    def __init__(self, message: str, code: int = 2) -> None:
+        super().__init__(message)
+        self.message = message
+        self.code = code
+
+
+@dataclass
+class Loaded:
+    path: str
+    source: str
+    program: A.Program
+    check: CheckResult
+
+
+def read_text(path: str) -> str:
+    if path == "-":
+        return sys.stdin.read()
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read()
+    except FileNotFoundError:
+        raise CommandError(f"rs: error: cannot read {path}: no such file") from None
+    except IsADirectoryError:
+        raise CommandError(f"rs: error: cannot read {path}: it is a directory") from None
+    except UnicodeDecodeError as e:
+        raise CommandError(f"rs: error: cannot read {path}: not UTF-8 text ({e.reason})") \
+            from None
+    except OSError as e:
+        raise CommandError(f"rs: error: cannot read {path}: {e.strerror}") from None
+
+
+def print_diagnostics(diags: list[Diagnostic], source: str | None) -> None:
+    for d in diags:
+        sys.stderr.write(render_diagnostic(d, source) + "\n")
+
+
+def load(path: str, *, require_clean: bool = True, quiet: bool = False) -> Loaded:
+    """Read, parse and check ``path``; on errors print them and stop with code 2."""
+    source = read_text(path)
+    name = "<stdin>" if path == "-" else path
+    try:
+        program = parse_program(source, name)
+    except RSSyntaxError as e:
+        if not quiet:
+            print_diagnostics([e.diagnostic], source)
+        raise CommandError("", 2) from None
+    result = check_program(program)
+    if require_clean and not result.ok:
+        if not quiet:
+            print_diagnostics(result.diagnostics, source)
+        raise CommandError("", 2)
+    return Loaded(name, source, program, result)
+
+
+def emit_json(obj: Any) -> None:
+    sys.stdout.write(json.dumps(obj, indent=2, sort_keys=False) + "\n")
+
+
+def static_error(e: RSStaticError, source: str | None) -> CommandError:
+    print_diagnostics(e.diagnostics, source)
+    return CommandError("", 2)

@@ -1,0 +1,233 @@
+"""Static checks of RS programs (``rs check``).
+
+Reported as diagnostics with spans: undefined names; wrong number of parameters, ports
+or results; ``connect`` / ``expose`` naming a component or port that does not exist or
+joining ports in the wrong direction; ports used as both input and output of a
+sequential composition; duplicate and reserved definitions; unguarded recursion; names
+in parameters that nothing binds; primitives with the wrong arguments; malformed
+automata.
+
+Examples
+--------
+>>> from .parser import parse_program
+>>> res = check_program(parse_program("schema A\\nX = A ; Y\\nT = X ; T", "f.rs"))
+>>> [d.message for d in res.errors]
+["undefined schema or definition 'Y'"]
+>>> res = check_program(parse_program("schema A\\nX = X ; A", "f.rs"))
+>>> [d.message for d in res.errors]
+["unguarded recursion: 'X' can reach itself before any process takes a step"]
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass
+
+from ..errors import Diagnostic
+from ..expressions import CONSTANTS
+from . import ast as A
+from .automaton_check import check_automaton
+from .guards import check_guarded
+from .interface import concurrent_parts, is_concurrent, term_interface
+from .model import Model, SchemaInfo, build_model
+
+__all__ = ["CheckResult", "bound_names", "check_program"]
+
+
+@dataclass
+class CheckResult:
+    model: Model
+    diagnostics: list[Diagnostic]
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if d.severity == "error"]
+
+    @property
+    def ok(self) -> bool:
+        return not self.errors
+
+
+def bound_names(t: A.Term, model: Model | None = None) -> set[str]:
+    """Names bound by ``<...>`` anywhere inside ``t`` (what ``t : Q`` passes to Q)."""
+    names: set[str] = set()
+    for s in A.subterms(t):
+        if isinstance(s, A.Instance | A.Primitive):
+            names.update(s.results)
+    return names
+
+
+def check_program(program: A.Program) -> CheckResult:
+    """Every static check of SPEC section 2 and issue 2, in file order."""
+    model, diags = build_model(program)
+    checker = _Checker(model, diags)
+    for stmt in program.statements:
+        if isinstance(stmt, A.Definition):
+            info = model.schemas.get(stmt.head.name)
+            if info is not None and info.statement is stmt:
+                checker.definition(stmt, info)
+        elif isinstance(stmt, A.AutomatonDecl):
+            info = model.schemas.get(stmt.head.name)
+            if info is not None and info.statement is stmt:
+                diags.extend(check_automaton(stmt, model))
+    diags.extend(check_guarded(model))
+    diags.sort(key=lambda d: (d.span.line, d.span.col))
+    return CheckResult(model, _dedupe(diags))
+
+
+def _dedupe(diags: list[Diagnostic]) -> list[Diagnostic]:
+    seen: set[tuple[str, int, int, str]] = set()
+    out = []
+    for d in diags:
+        key = (d.span.file, d.span.line, d.span.col, d.message)
+        if key not in seen:
+            seen.add(key)
+            out.append(d)
+    return out
+
+
+class _Checker:
+    def __init__(self, model: Model, diags: list[Diagnostic]) -> None:
+        self.model = model
+        self.diags = diags
+        self.constants = set(CONSTANTS) | set(model.enum_constants)
+
+    def error(self, message: str, node: object) -> None:
+        span = getattr(node, "span", None)
+        self.diags.append(Diagnostic("error", message, span) if span else
+                          Diagnostic("error", message))
+
+    def warn(self, message: str, node: object) -> None:
+        span = getattr(node, "span", None)
+        self.diags.append(Diagnostic("warning", message, span) if span else
+                          Diagnostic("warning", message))
+
+    # ------------------------------------------------------------ definitions
+    def definition(self, d: A.Definition, info: SchemaInfo) -> None:
+        params = set(info.params)
+        if d.restriction and not isinstance(d.body, A.Instance | A.Primitive):
+            self.error("a restriction (==) defines a new schema from one instance, e.g. "
+                       "'AX[v1, v2] == A[3, v1, v2]'", d.body)
+        iface = term_interface(d.body, self.model, report=self.diags.append)
+        if d.head.ins is not None:
+            self._head_ports(d, iface.ins, iface.outs)
+        bound = bound_names(d.body, self.model)
+        for r in d.head.results or ():
+            if r.name not in bound:
+                self.error(f"result '{r.name}' of '{d.head.name}' is never bound in its body",
+                           d.head)
+        self.term(d.body, params, params)
+
+    def _head_ports(self, d: A.Definition, ins: tuple[str, ...], outs: tuple[str, ...]) -> None:
+        hi, ho = set(d.head.ins or ()), set(d.head.outs or ())
+        for p in sorted(hi - set(ins)):
+            self.error(f"'{d.head.name}' declares input port '{p}' but its body has none "
+                       "such", d.head)
+        for p in sorted(ho - set(outs)):
+            self.error(f"'{d.head.name}' declares output port '{p}' but its body has none "
+                       "such", d.head)
+        for p in sorted(set(ins) - hi):
+            self.error(f"the body of '{d.head.name}' has input port '{p}', which its head "
+                       "does not declare", d.head)
+        for p in sorted(set(outs) - ho):
+            self.error(f"the body of '{d.head.name}' has output port '{p}', which its head "
+                       "does not declare", d.head)
+
+    # ------------------------------------------------------------------ terms
+    def term(self, t: A.Term, env: set[str], params: set[str]) -> None:
+        if isinstance(t, A.Instance):
+            self.instance(t, env)
+        elif isinstance(t, A.Primitive):
+            self.primitive(t, env, params)
+        elif isinstance(t, A.Compose):
+            self.term(t.left, env, params)
+            if t.op in (":", "::", ":;"):
+                self.term(t.right, env | bound_names(t.left, self.model), params)
+            else:
+                self.term(t.right, env, params)
+        elif is_concurrent(t):
+            comps, _, _, _ = concurrent_parts(t)
+            for c in comps:
+                self.term(c, env, params)
+
+    def exprs(self, exprs: list[A.Expr], env: set[str]) -> None:
+        for e in exprs:
+            for v in A.expr_vars(e):
+                if v.name not in env and v.name not in self.constants:
+                    self.error(f"'{v.name}' is not bound here (not a parameter, nor bound by "
+                               "'<...>' before ':')", v)
+
+    def instance(self, t: A.Instance, env: set[str]) -> None:
+        info = self.model.schemas.get(t.name)
+        if info is None:
+            close = difflib.get_close_matches(t.name, list(self.model.schemas), n=1)
+            hint = f"; did you mean '{close[0]}'?" if close else ""
+            self.error(f"undefined schema or definition '{t.name}'{hint}", t)
+            self.exprs([a.value for a in t.args], env)
+            return
+        params = info.params
+        given: dict[str, A.Arg] = {}
+        positional = [a for a in t.args if a.name is None]
+        if len(positional) > len(params):
+            self.error(f"'{t.name}' takes {_count(len(params), 'parameter')}, given "
+                       f"{len(t.args)}", t)
+        for name, a in zip(params, positional, strict=False):
+            given[name] = a
+        for a in t.args:
+            if a.name is None:
+                continue
+            if a.name not in params:
+                self.error(f"'{t.name}' has no parameter '{a.name}'", a)
+            elif a.name in given:
+                self.error(f"parameter '{a.name}' of '{t.name}' is given twice", a)
+            else:
+                given[a.name] = a
+        missing = [p for p in params if p not in given]
+        if missing and len(positional) <= len(params):
+            self.error(f"'{t.name}' takes {_count(len(params), 'parameter')} "
+                       f"({', '.join(params)}); missing {', '.join(missing)}", t)
+        if t.ins is not None and len(t.ins) != len(info.ins):
+            self.error(f"'{t.name}' has {_count(len(info.ins), 'input port')}, "
+                       f"{len(t.ins)} given", t)
+        if t.outs is not None and len(t.outs) != len(info.outs):
+            self.error(f"'{t.name}' has {_count(len(info.outs), 'output port')}, "
+                       f"{len(t.outs)} given", t)
+        if t.results and len(t.results) != len(info.results):
+            self.error(f"'{t.name}' has {_count(len(info.results), 'result')}, "
+                       f"{len(t.results)} bound", t)
+        if len(set(t.results)) != len(t.results):
+            self.error("a result name is bound twice in one instance", t)
+        self.exprs([a.value for a in t.args], env)
+
+    def primitive(self, t: A.Primitive, env: set[str], params: set[str]) -> None:
+        nargs, nres = A.PRIMITIVES[t.name]
+        want = nargs or 0
+        if len(t.args) != want:
+            takes = "no arguments" if nargs is None else _count(want, "argument")
+            self.error(f"{t.name} takes {takes}, given {len(t.args)}", t)
+            return
+        if len(t.results) > nres:
+            self.error(f"{t.name} binds {_count(nres, 'result')}, given {len(t.results)}", t)
+        if t.name in ("IN", "OUT"):
+            port = t.args[0]
+            if not isinstance(port, A.Var):
+                self.error(f"the first argument of {t.name} must be a port name", port)
+            elif port.name in params:
+                self.warn(f"'{port.name}' names a port here, not the parameter "
+                          f"'{port.name}' (port names are static)", port)
+            if t.name == "OUT":
+                self.exprs([t.args[1]], env)
+        elif t.name in ("EXISTS", "LOCATE"):
+            s = t.args[0]
+            if not isinstance(s, A.Var):
+                self.error(f"the argument of {t.name} must be a schema name", s)
+            elif s.name not in self.model.schemas and s.name not in env:
+                self.error(f"{t.name}[{s.name}]: '{s.name}' is neither a schema nor a bound "
+                           "name", s)
+        elif t.name == "DELAY":
+            self.exprs([t.args[0]], env)
+
+
+def _count(n: int, what: str) -> str:
+    return f"{n} {what}" + ("" if n == 1 else "s")
+

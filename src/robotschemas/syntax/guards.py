@@ -1,0 +1,125 @@
+"""Guardedness: a recursive reference must come after some process that takes a step.
+
+For every term we compute, statically and conservatively, (a) which defined schemas it
+starts before any step is taken and (b) whether it can end before any step.  ``NULL``,
+``STOP``, ``ABORT``, ``EXISTS``/``LOCATE`` and ``DELAY[0]`` can end at once; every other
+primitive and every basic schema is taken to run at least one step.  A definition that can
+reach itself through "starts at once" edges is unguarded (``X = X ; A``,
+``X = NULL ; X``, ``X = (X, A)``), and so is ``P :: Q`` whose P can end at once, or
+``P :; Q`` whose P and Q both can.
+
+Examples
+--------
+>>> from .parser import parse_program
+>>> from .model import build_model
+>>> m, _ = build_model(parse_program("schema A\\nX = A ; X\\nY = NULL ; Y"))
+>>> [d.message for d in check_guarded(m)]
+["unguarded recursion: 'Y' can reach itself before any process takes a step"]
+"""
+
+from __future__ import annotations
+
+from ..errors import Diagnostic
+from . import ast as A
+from .interface import concurrent_parts, is_concurrent
+from .model import Model
+
+__all__ = ["check_guarded", "starts_at_once"]
+
+_INSTANT = {"NULL", "STOP", "ABORT", "EXISTS", "LOCATE"}
+
+
+def _is_zero(e: A.Expr) -> bool:
+    return isinstance(e, A.Num) and e.value == 0
+
+
+def starts_at_once(
+    t: A.Term, instant: dict[str, bool], refs: list[A.Instance] | None = None
+) -> bool:
+    """Whether ``t`` can end before any step; appends the defined-schema instances it
+    starts at once to ``refs``.  ``instant`` says which definitions can end at once."""
+    if refs is None:
+        refs = []
+    if isinstance(t, A.Primitive):
+        if t.name == "DELAY":
+            return bool(t.args) and _is_zero(t.args[0])
+        return t.name in _INSTANT
+    if isinstance(t, A.Instance):
+        if t.name in instant:
+            refs.append(t)
+            return instant[t.name]
+        return False
+    if isinstance(t, A.Compose):
+        if t.op in (";", ":"):
+            left = starts_at_once(t.left, instant, refs)
+            if left:
+                return starts_at_once(t.right, instant, refs)
+            return False
+        if t.op in ("::", ":;"):
+            left = starts_at_once(t.left, instant, refs)
+            if left:
+                starts_at_once(t.right, instant, refs)
+            return False
+    if is_concurrent(t):
+        comps, _, _, _ = concurrent_parts(t)
+        ends = [starts_at_once(c, instant, refs) for c in comps]
+        if isinstance(t, A.Compose) and t.op == "##":
+            return ends[0]
+        if isinstance(t, A.Compose) and t.op == "#":
+            return any(ends)
+        return all(ends)
+    return False
+
+
+def check_guarded(model: Model) -> list[Diagnostic]:
+    """Diagnostics for unguarded recursion and unguarded recurring operators."""
+    defs = {n: s.body for n, s in model.schemas.items() if s.body is not None}
+    instant = {n: False for n in defs}
+    for _ in range(len(defs) + 1):  # least fixpoint of "can end at once"
+        changed = False
+        for n, body in defs.items():
+            assert body is not None
+            v = starts_at_once(body, instant)
+            if v != instant[n]:
+                instant[n] = v
+                changed = True
+        if not changed:
+            break
+    edges: dict[str, list[A.Instance]] = {}
+    for n, body in defs.items():
+        assert body is not None
+        refs: list[A.Instance] = []
+        starts_at_once(body, instant, refs)
+        edges[n] = refs
+    diags: list[Diagnostic] = []
+    for n in defs:
+        # is n reachable from n along "starts at once" edges?
+        seen: set[str] = set()
+        stack = [(r.name, r) for r in edges[n]]
+        hit: A.Instance | None = None
+        while stack:
+            m, first = stack.pop()
+            if m == n:
+                hit = first
+                break
+            if m in seen or m not in edges:
+                continue
+            seen.add(m)
+            stack.extend((r.name, first) for r in edges[m])
+        if hit is not None:
+            diags.append(Diagnostic(
+                "error", f"unguarded recursion: '{n}' can reach itself before any process "
+                "takes a step", hit.span))
+    for body in defs.values():
+        assert body is not None
+        for s in A.subterms(body):
+            if isinstance(s, A.Compose) and s.op == "::" and starts_at_once(s.left, instant):
+                diags.append(Diagnostic(
+                    "error", "unguarded '::': its left operand can end without taking a "
+                    "step, so it would start copies forever", s.span))
+            if isinstance(s, A.Compose) and s.op == ":;" and starts_at_once(
+                    s.left, instant) and starts_at_once(s.right, instant):
+                diags.append(Diagnostic(
+                    "error", "unguarded ':;': both operands can end without taking a step, "
+                    "so it would repeat forever", s.span))
+    return diags
