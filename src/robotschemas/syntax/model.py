@@ -17,12 +17,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..errors import Diagnostic, Span
+from ..expressions import Value
 from . import ast as A
 from .interface import Interface, term_interface
 
 __all__ = ["DEFAULT_DOMAIN", "Model", "SchemaInfo", "build_model"]
 
-DEFAULT_DOMAIN: tuple[int, ...] = (0, 1)
+DEFAULT_DOMAIN: tuple[Value, ...] = (0, 1)
 
 
 @dataclass(frozen=True)
@@ -56,15 +57,15 @@ class Model:
     """Ports (name -> value domain) and schemas (name -> info) of a program."""
 
     program: A.Program
-    port_domains: dict[str, tuple[object, ...]] = field(default_factory=dict)
+    port_domains: dict[str, tuple[Value, ...]] = field(default_factory=dict)
     schemas: dict[str, SchemaInfo] = field(default_factory=dict)
     enum_constants: dict[str, str] = field(default_factory=dict)
 
-    def domain(self, port: str) -> tuple[object, ...]:
+    def domain(self, port: str) -> tuple[Value, ...]:
         """The value domain of a port (SPEC: ``{0, 1}`` when no declaration names it)."""
         return self.port_domains.get(port, DEFAULT_DOMAIN)
 
-    def result_domain(self, spec: A.ResultSpec) -> tuple[object, ...]:
+    def result_domain(self, spec: A.ResultSpec) -> tuple[Value, ...]:
         if spec.domain is not None:
             return tuple(spec.domain.values())
         return DEFAULT_DOMAIN
@@ -145,7 +146,7 @@ def _declare_ports(model: Model, stmt: A.PortDecl, diags: list[Diagnostic]) -> N
         _set_domain(model, p, DEFAULT_DOMAIN, diags)
 
 
-def _set_domain(model: Model, spec: A.PortSpec, values: tuple[object, ...],
+def _set_domain(model: Model, spec: A.PortSpec, values: tuple[Value, ...],
                 diags: list[Diagnostic]) -> None:
     if spec.name in model.port_domains:
         diags.append(Diagnostic("error", f"port '{spec.name}' is declared twice", spec.span))

@@ -1,0 +1,171 @@
+"""Basic schemas given by an ``automaton`` block: their port automaton, run on the fly.
+
+A state is ``name[args]``; a transition ``src[x] -> dst[e] when g : a?v, b!e2, r := e3``
+is enabled when its guard holds, every port it reads has a full slot (a literal read
+``a?3`` also needs that value) and every port it writes has an empty slot; it takes the
+read values, fills the written slots and sets results, all in one urgent internal step
+(Definition 2: a reduced input tuple read, free outputs written).  ``tick`` transitions
+are taken when time passes; a state without one lets time pass unchanged.  Reaching an
+``ok`` or ``abort`` state ends the SI with its results; an expression that fails ends it
+with abort.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+from ..errors import RSRuntimeError
+from ..expressions import Value, evaluate, format_value
+from ..syntax import ast as A
+from .core import ABORT, OK, TAU, URGENT, Binds, Ctx, Node, State, Step, View, ended
+
+__all__ = ["AutomatonNode"]
+
+
+@dataclass(frozen=True)
+class _Trans:
+    params: tuple[str, ...]
+    guard: A.Expr | None
+    reads: tuple[tuple[str, str | None, A.Expr | None], ...]
+    writes: tuple[tuple[str, A.Expr], ...]
+    sets: tuple[tuple[int, A.Expr], ...]  # result index, value
+    target: str
+    target_args: tuple[A.Expr, ...]
+    tick: bool
+
+
+class AutomatonNode(Node):
+    """State: ``(self, state_name, state_args, result_values, param_values)``."""
+
+    def __init__(
+        self,
+        decl: A.AutomatonDecl,
+        port_map: Mapping[str, str],
+        result_names: Sequence[str],
+        needed: frozenset[str],
+    ) -> None:
+        head = decl.head
+        self.schema_name = head.name
+        self.decl = decl
+        pm = dict(port_map)
+        self.ins = tuple(pm.get(p, p) for p in head.ins or ())
+        self.outs = tuple(pm.get(p, p) for p in head.outs or ())
+        self.params = head.param_names
+        declared = head.result_names
+        # result i of the schema is bound under result_names[i] (instance names)
+        self.result_names = tuple(result_names) or declared
+        self.needed = needed
+        self.finals: dict[str, int] = {}
+        self.initial: A.StateRef | None = None
+        self.trans: dict[str, list[_Trans]] = {}
+        index = {r: i for i, r in enumerate(declared)}
+        for item in decl.items:
+            if isinstance(item, A.AutoInitial):
+                self.initial = item.state
+            elif isinstance(item, A.AutoFinal):
+                for s in item.states:
+                    self.finals[s] = OK if item.kind == "ok" else ABORT
+            else:
+                reads = tuple((pm.get(a.port, a.port), a.var, a.value)
+                              for a in item.actions if isinstance(a, A.ReadAction))
+                writes = tuple((pm.get(a.port, a.port), a.value)
+                               for a in item.actions if isinstance(a, A.WriteAction))
+                sets = tuple((index[a.name], a.value)
+                             for a in item.actions if isinstance(a, A.SetAction)
+                             and a.name in index)
+                tick = any(isinstance(a, A.TickAction) for a in item.actions)
+                self.trans.setdefault(item.source.name, []).append(_Trans(
+                    item.source.params, item.guard, reads, writes, sets, item.target.name,
+                    item.target.args, tick))
+
+    # ------------------------------------------------------------------ helpers
+    def _binds(self, results: tuple[Value | None, ...]) -> Binds:
+        return tuple(sorted(
+            (n, v) for n, v in zip(self.result_names, results, strict=False)
+            if v is not None and n in self.needed))
+
+    def _enter(self, name: str, args: tuple[Value, ...], results: tuple[Value | None, ...],
+               params: tuple[Value, ...]) -> State:
+        status = self.finals.get(name)
+        if status is not None:
+            return ended(status, self._binds(results))
+        return (self, name, args, results, params)
+
+    def start(self, env: Mapping[str, Value], ctx: Ctx) -> list[State]:
+        params = tuple(env[p] for p in self.params)
+        results: tuple[Value | None, ...] = (None,) * len(self.decl.head.result_names)
+        init = self.initial
+        if init is None:
+            return [ended(ABORT)]
+        try:
+            args = tuple(evaluate(a, dict(zip(self.params, params, strict=True)))
+                         for a in init.args)
+        except RSRuntimeError as err:
+            ctx.problem(err)
+            return [ended(ABORT)]
+        return [self._enter(init.name, args, results, params)]
+
+    def _fire(self, t: _Trans, st: State, view: View | None, ctx: Ctx
+              ) -> tuple[State, tuple[tuple[str, Value | None], ...]] | None:
+        _, name, args, results, params = st
+        if len(t.params) != len(args):
+            return None
+        env: dict[str, Value] = dict(zip(self.params, params, strict=True))
+        env.update(zip(t.params, args, strict=True))
+        effects: list[tuple[str, Value | None]] = []
+        try:
+            if t.guard is not None and evaluate(t.guard, env) is not True:
+                return None
+            if view is not None:
+                for port, var, lit in t.reads:
+                    v = view.get(port)
+                    if v is None:
+                        return None
+                    if lit is not None and evaluate(lit, env) != v:
+                        return None
+                    if var is not None:
+                        env[var] = v
+                    effects.append((port, None))
+                for port, _ in t.writes:
+                    if port in view:
+                        return None
+                for port, e in t.writes:
+                    effects.append((port, evaluate(e, env)))
+            new_results = list(results)
+            for i, e in t.sets:
+                new_results[i] = evaluate(e, env)
+            new_args = tuple(evaluate(a, env) for a in t.target_args)
+        except RSRuntimeError as err:
+            ctx.problem(err)
+            return ended(ABORT, self._binds(results)), tuple(effects)
+        return self._enter(t.target, new_args, tuple(new_results), params), tuple(effects)
+
+    # ---------------------------------------------------------------- interface
+    def steps(self, st: State, view: View, ctx: Ctx) -> list[Step]:
+        out: list[Step] = []
+        for t in self.trans.get(st[1], ()):
+            if t.tick:
+                continue
+            fired = self._fire(t, st, view, ctx)
+            if fired is not None:
+                out.append((TAU, fired[0], fired[1], URGENT))
+        return out
+
+    def tick(self, st: State, ctx: Ctx) -> list[State]:
+        ticks = [t for t in self.trans.get(st[1], ()) if t.tick]
+        if not ticks:
+            return [st]
+        out = []
+        for t in ticks:
+            fired = self._fire(t, st, None, ctx)
+            if fired is not None:
+                out.append(fired[0])
+        return out or [st]
+
+    def kill(self, st: State, ctx: Ctx) -> Binds:
+        return self._binds(st[3])
+
+    def describe(self, st: State) -> str:
+        args = "[" + ", ".join(format_value(a) for a in st[2]) + "]" if st[2] else ""
+        return f"{self.schema_name}.{st[1]}{args}"

@@ -1,0 +1,209 @@
+"""Concurrent nodes: networks, assemblages, ``##`` and ``#`` (SPEC sections 3 and 4).
+
+All components start together.  The node owns one slot per connected component port
+and one per hidden port (assemblages); every other port is a port of the composite,
+merged by name, and reaches the parent's slot.  A connection group transfers the value
+of a full source slot to every one of its (empty) target slots in one urgent step,
+labelled ``c.v`` in a network and ``tau`` in an assemblage, which also hides its
+components' labels.
+
+Ending: a network or assemblage ends when all its components have ended, ok iff all
+ended ok; ``P ## Q`` ends when P ends, killing Q, with P's status (if Q ends first P goes
+on alone); ``P # Q`` ends when either ends, killing the other, with the status of the
+one that ended of its own accord (ok iff all of them were ok when several end in the
+same step).  A killed component ends abort at once and keeps the bindings it had set.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+from ..expressions import Value, format_value
+from .core import ABORT, OK, TAU, URGENT, Binds, Ctx, Node, State, Step, View, ended, is_ended, merge_binds, project
+
+__all__ = ["ConcNode", "PortMap"]
+
+#: how a component port is reached: ("own", slot index) or ("ext", parent port name)
+PortMap = dict[str, tuple[str, int | str]]
+
+
+class ConcNode(Node):
+    """State: ``(self, component_states, owned_slots)``."""
+
+    def __init__(
+        self,
+        kind: str,  # "net" | "asm" | "##" | "#"
+        comps: Sequence[Node],
+        port_maps: Sequence[PortMap],
+        groups: Sequence[tuple[str, int, tuple[int, ...]]],
+        num_slots: int,
+        ins: tuple[str, ...],
+        outs: tuple[str, ...],
+        needed: frozenset[str],
+        scope_exists: bool = False,
+    ) -> None:
+        self.kind = kind
+        self.comps = tuple(comps)
+        self.port_maps = [
+            [(p, m[0] == "own", m[1]) for p, m in pm.items()] for pm in port_maps
+        ]
+        self.groups = tuple(groups)
+        self.num_slots = num_slots
+        self.ins = ins
+        self.outs = outs
+        self.needed = needed
+        self.hide = kind == "asm"
+        self.scope_exists = scope_exists  # an assemblage whose inside uses EXISTS
+        # a component whose ports all reach the parent under the same names can stand
+        # for the whole network once the others have ended ok (keeps `::` finite)
+        self.collapsible = [
+            kind in ("net", "##") and num_slots == 0
+            and all(not own and ref == p for p, own, ref in pm)
+            for pm in self.port_maps
+        ]
+
+    # ------------------------------------------------------------------- start
+    def start(self, env: Mapping[str, Value], ctx: Ctx) -> list[State]:
+        options: list[tuple[State, ...]] = [()]
+        for c in self.comps:
+            firsts = c.start(env, ctx)
+            options = [o + (f,) for o in options for f in firsts]
+        empty: tuple[Value | None, ...] = (None,) * self.num_slots
+        return [self._settle(o, empty, frozenset(), ctx) for o in options]
+
+    # ------------------------------------------------------------------ ending
+    def _settle(self, comps: tuple[State, ...], slots: tuple[Value | None, ...],
+                were_ended: frozenset[int], ctx: Ctx) -> State:
+        """React to components that have just ended (no step of its own)."""
+        ended_now = [i for i, c in enumerate(comps) if is_ended(c) and i not in were_ended]
+        kind = self.kind
+        if kind == "##" and is_ended(comps[0]):
+            return self._finish(comps, comps[0][1], ctx)
+        if kind == "#" and ended_now:
+            status = OK if all(comps[i][1] == OK for i in ended_now) else ABORT
+            return self._finish(comps, status, ctx)
+        if all(is_ended(c) for c in comps):
+            status = OK if all(c[1] == OK for c in comps) else ABORT
+            return ended(status, self._binds(comps, ctx))
+        if ended_now and any(self.collapsible):
+            alone = self._alone(comps)
+            if alone is not None:
+                return alone
+        return (self, comps, slots)
+
+    def _alone(self, comps: tuple[State, ...]) -> State | None:
+        """The one running component, when it can stand for the whole composite."""
+        running = [i for i, c in enumerate(comps) if not is_ended(c)]
+        if len(running) != 1 or not self.collapsible[running[0]]:
+            return None
+        if self.kind == "##" and running[0] != 0:
+            return None
+        for i, c in enumerate(comps):
+            if i == running[0]:
+                continue
+            # an ended-abort component decides a network's status; for `P ## Q` the
+            # status of an ended Q does not matter
+            if (c[1] != OK and self.kind == "net") or project(c[2], self.needed):
+                return None
+        return comps[running[0]]
+
+    def _finish(self, comps: tuple[State, ...], status: int, ctx: Ctx) -> State:
+        return ended(status, self._binds(comps, ctx))
+
+    def _binds(self, comps: tuple[State, ...], ctx: Ctx) -> Binds:
+        binds: Binds = ()
+        for c in comps:
+            binds = merge_binds(binds, c[2] if is_ended(c) else c[0].kill(c, ctx))
+        return project(binds, self.needed)
+
+    # ------------------------------------------------------------------- steps
+    def steps(self, st: State, view: View, ctx: Ctx) -> list[Step]:
+        _, comps, slots = st
+        were = frozenset(i for i, c in enumerate(comps) if is_ended(c))
+        out: list[Step] = []
+        pushed = False
+        if self.scope_exists:
+            alive: set[str] = set()
+            for c in comps:
+                if not is_ended(c):
+                    c[0].alive_schemas(c, alive)
+            ctx.alive.append(frozenset(alive))
+            pushed = True
+        try:
+            for i, cs in enumerate(comps):
+                if i in were:
+                    continue
+                pm = self.port_maps[i]
+                cview: dict[str, Value] = {}
+                for p, own, ref in pm:
+                    v = slots[ref] if own else view.get(ref)  # type: ignore[arg-type]
+                    if v is not None:
+                        cview[p] = v
+                for lab, ns, eff, urg in cs[0].steps(cs, cview, ctx):
+                    new_slots = slots
+                    up: list[tuple[str, Value | None]] = []
+                    if eff:
+                        where = {p: (own, ref) for p, own, ref in pm}
+                        ls = list(slots)
+                        for p, v in eff:
+                            own, ref = where[p]
+                            if own:
+                                ls[ref] = v  # type: ignore[index]
+                            else:
+                                up.append((ref, v))  # type: ignore[arg-type]
+                        new_slots = tuple(ls)
+                    new_comps = comps[:i] + (ns,) + comps[i + 1:]
+                    label = TAU if self.hide and lab != TAU else lab
+                    out.append((label, self._settle(new_comps, new_slots, were, ctx),
+                                tuple(up), urg))
+        finally:
+            if pushed:
+                ctx.alive.pop()
+        for name, src, targets in self.groups:
+            v = slots[src]
+            if v is None or any(slots[t] is not None for t in targets):
+                continue
+            ls = list(slots)
+            ls[src] = None
+            for t in targets:
+                ls[t] = v
+            label = TAU if self.hide else f"{name}.{format_value(v)}"
+            out.append((label, (self, comps, tuple(ls)), (), URGENT))
+        return out
+
+    # -------------------------------------------------------------------- time
+    def tick(self, st: State, ctx: Ctx) -> list[State]:
+        _, comps, slots = st
+        were = frozenset(i for i, c in enumerate(comps) if is_ended(c))
+        options: list[tuple[State, ...]] = [()]
+        for c in comps:
+            nexts = [c] if is_ended(c) else c[0].tick(c, ctx)
+            options = [o + (n,) for o in options for n in nexts]
+        return [self._settle(o, slots, were, ctx) for o in options]
+
+    def kill(self, st: State, ctx: Ctx) -> Binds:
+        return self._binds(st[1], ctx)
+
+    def describe(self, st: State) -> str:
+        parts = []
+        for c in st[1]:
+            if is_ended(c):
+                parts.append("ok" if c[1] == OK else "abort")
+            else:
+                parts.append(c[0].describe(c))
+        slots = "".join(f" {format_value(v)}" for v in st[2] if v is not None)
+        sep = {"net": ", ", "asm": ", ", "##": " ## ", "#": " # "}[self.kind]
+        body = sep.join(parts)
+        if self.kind == "asm":
+            return f"[{body}]" + (f"{{{slots.strip()}}}" if slots else "")
+        return f"({body})" + (f"{{{slots.strip()}}}" if slots else "")
+
+    def live(self, st: State) -> int:
+        return sum(int(c[0].live(c)) for c in st[1] if not is_ended(c))
+
+    def alive_schemas(self, st: State, out: set[str]) -> None:
+        if self.kind == "asm":
+            return  # an assemblage is its own EXISTS scope
+        for c in st[1]:
+            if not is_ended(c):
+                c[0].alive_schemas(c, out)

@@ -1,0 +1,275 @@
+"""Explore a term's LTS on the fly (SPEC section 5), within explicit bounds.
+
+A state of the LTS is ``(process state, external slots)``.  Its transitions are the
+process's steps (``tau``, visible transfers ``c.v``), the environment's moves (``p?v``
+writes an empty external input slot, ``q!v`` reads a full external output slot) and, in
+timed mode, ``tick`` when no urgent internal step is enabled (maximal progress).  Ended
+states (ok or abort) have no transitions.
+
+Bounds: ``max_states`` caps the number of states and ``max_live`` the number of live
+schema instances in one state; reaching either makes the result *incomplete*, and every
+answer computed from it inconclusive (never a result).
+
+Examples
+--------
+>>> from ..syntax.parser import parse_program
+>>> r = explore_term(parse_program("port a, b"), "IN[a]<v> : OUT[b, v]", timed=False)
+>>> r.lts.num_states, sorted(r.lts.labels)
+(9, ['a?0', 'a?1', 'b!0', 'b!1', 'tau'])
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import RSError, RSRuntimeError, RSStaticError, Span
+from ..expressions import Value, format_value
+from ..syntax import ast as A
+from ..syntax.check import check_program
+from ..syntax.model import Model
+from ..syntax.parser import parse_term
+from .compile import Compiler
+from .core import ENDED, LAZY, TAU, Ctx, Node, State
+from .lts import ABORT, LTS, OK, RUNNING, TICK
+from .sequential import ZeroTimeLoop
+
+__all__ = ["Exploration", "explore", "explore_definition", "explore_term", "resolve_target"]
+
+RootState = tuple[State, tuple[Value | None, ...]]
+
+
+class _Creating:
+    def __repr__(self) -> str:
+        return "CREATING"
+
+
+#: marks the pseudo-state of a process created in one of several ways
+CREATING = _Creating()
+Progress = Callable[[int, int, int], None]  # states, transitions, frontier
+
+
+@dataclass
+class Exploration:
+    """The outcome of an exploration: the LTS and how far it got."""
+
+    lts: LTS
+    complete: bool
+    reason: str | None
+    problems: list[tuple[str, Span]] = field(default_factory=list)
+    states: list[RootState] = field(default_factory=list)
+    ports: tuple[str, ...] = ()
+    seconds: float = 0.0
+    frontier: set[int] = field(default_factory=set)
+
+    def describe(self, state: int) -> str:
+        """A readable description of LTS state ``state``."""
+        ts, slots = self.states[state]
+        if ts[0] is ENDED:
+            text = "ok" if ts[1] == OK else "abort"
+        elif ts[0] is CREATING:
+            text = "(being created)"
+        else:
+            text = ts[0].describe(ts)
+        full = [f"{p}={format_value(v)}" for p, v in zip(self.ports, slots, strict=True)
+                if v is not None]
+        return text + (f" | {' '.join(full)}" if full else "")
+
+
+def explore(
+    node: Node,
+    model: Model,
+    *,
+    timed: bool = True,
+    max_states: int = 200_000,
+    max_live: int | None = 1_000,
+    progress: Progress | None = None,
+    compiler: Compiler | None = None,
+) -> Exploration:
+    """Breadth-first exploration of the LTS of ``node`` (compiled from ``model``)."""
+    if max_states < 1:
+        raise ValueError("max_states must be at least 1")
+    began = time.perf_counter()
+    ctx = Ctx(timed=timed)
+    uses_exists = bool(compiler and compiler.uses_exists)
+    ins, outs = node.ins, node.outs
+    ports = ins + outs
+    nin = len(ins)
+    domains = [tuple(model.domain(p)) for p in ins]
+    env = dict(compiler.base_env) if compiler else dict(model.enum_constants)
+    try:
+        firsts = node.start(env, ctx)
+    except ZeroTimeLoop as e:
+        raise RSRuntimeError(e.message) from None
+    empty: tuple[Value | None, ...] = (None,) * len(ports)
+    # several ways to be created: a pseudo-state "being created" leads to each by tau
+    root: RootState = (firsts[0], empty) if len(firsts) == 1 else ((CREATING, tuple(
+        firsts)), empty)
+    index: dict[RootState, int] = {root: 0}
+    states: list[RootState] = [root]
+    status: list[int] = [_status(root[0])]
+    labels: dict[str, int] = {}
+    src: list[int] = []
+    lab: list[int] = []
+    dst: list[int] = []
+    queue = deque([0])
+    frontier: set[int] = set()  # states not expanded because a bound was reached
+    complete = True
+    reason: str | None = None
+    write_labels = [[f"{p}?{format_value(v)}" for v in dom] for p, dom in zip(ins, domains,
+                                                                             strict=True)]
+
+    def add(s: int, label: str, target: RootState) -> None:
+        nonlocal complete, reason
+        t = index.get(target)
+        if t is None:
+            if len(states) >= max_states:
+                complete = False
+                reason = f"the state bound ({max_states} states) was reached"
+                frontier.add(s)
+                return
+            t = len(states)
+            index[target] = t
+            states.append(target)
+            status.append(_status(target[0]))
+            queue.append(t)
+        a = labels.get(label)
+        if a is None:
+            a = labels[label] = len(labels)
+        src.append(s)
+        lab.append(a)
+        dst.append(t)
+
+    count = 0
+    while queue:
+        s = queue.popleft()
+        ts, slots = states[s]
+        if ts[0] is CREATING:
+            for f in ts[1]:
+                add(s, TAU, (f, slots))
+            continue
+        if ts[0] is ENDED:
+            # an ended process takes no step, but what it wrote can still be read
+            for j in range(nin, len(ports)):
+                v = slots[j]
+                if v is not None:
+                    ls = list(slots)
+                    ls[j] = None
+                    add(s, f"{ports[j]}!{format_value(v)}", (ts, tuple(ls)))
+            continue
+        if max_live is not None and ts[0].live(ts) > max_live:
+            complete = False
+            reason = f"the live-instance bound ({max_live} instances) was reached"
+            frontier.add(s)
+            continue
+        view = {p: v for p, v in zip(ports, slots, strict=True) if v is not None}
+        if uses_exists:
+            alive: set[str] = set()
+            ts[0].alive_schemas(ts, alive)
+            ctx.alive = [frozenset(alive)]
+        try:
+            steps = ts[0].steps(ts, view, ctx)
+            urgency = max((st[3] for st in steps), default=LAZY)
+            for label, ns, eff, _ in steps:
+                if eff:
+                    ls = list(slots)
+                    for p, v in eff:
+                        ls[ports.index(p)] = v
+                    add(s, label, (ns, tuple(ls)))
+                else:
+                    add(s, label, (ns, slots))
+            for i in range(nin):
+                if slots[i] is None:
+                    for v, text in zip(domains[i], write_labels[i], strict=True):
+                        ls = list(slots)
+                        ls[i] = v
+                        add(s, text, (ts, tuple(ls)))
+            for j in range(nin, len(ports)):
+                v = slots[j]
+                if v is not None:
+                    ls = list(slots)
+                    ls[j] = None
+                    add(s, f"{ports[j]}!{format_value(v)}", (ts, tuple(ls)))
+            if timed and urgency == LAZY:
+                for ns in ts[0].tick(ts, ctx):
+                    add(s, TICK, (ns, slots))
+        except ZeroTimeLoop as e:
+            raise RSRuntimeError(e.message) from None
+        count += 1
+        if progress is not None and count % 5000 == 0:
+            progress(len(states), len(src), len(queue))
+    frontier.update(queue)
+    names = tuple(sorted(labels, key=labels.__getitem__))
+    lts = LTS(
+        labels=names,
+        initial=0,
+        status=np.asarray(status, dtype=np.int8),
+        src=np.asarray(src, dtype=np.int64),
+        lab=np.asarray(lab, dtype=np.int64),
+        dst=np.asarray(dst, dtype=np.int64),
+        complete=complete,
+    )
+    problems = list(ctx.problems.items())
+    return Exploration(lts, complete, reason, problems, states, ports,
+                       time.perf_counter() - began, frontier)
+
+
+def _status(ts: State) -> int:
+    if ts[0] is ENDED:
+        return OK if ts[1] == OK else ABORT
+    return RUNNING
+
+
+def resolve_target(program: A.Program, name: str | None, expr: str | None
+                   ) -> tuple[Model, A.Term]:
+    """The checked model of ``program`` and the term to explore: definition ``name``
+    (which must take no parameters) or the text ``expr``."""
+    result = check_program(program)
+    if not result.ok:
+        raise RSStaticError(result.errors)
+    model = result.model
+    if expr is not None:
+        term = parse_term(expr, "<-e>")
+        wrapped = A.Program((*program.statements, A.Definition(A.Head("__term__"), term)))
+        check = check_program(wrapped)
+        errors = [d for d in check.errors if d.span.file == "<-e>" or d.span.line == 0]
+        if errors:
+            raise RSStaticError(errors)
+        return check.model, term
+    if name is None:
+        raise RSError("give a definition name or a term with -e")
+    info = model.schemas.get(name)
+    if info is None:
+        known = ", ".join(model.definitions()[:12])
+        raise RSError(f"'{name}' is not defined in this file (definitions: {known})")
+    if info.params:
+        example = f"{name}[{', '.join('1' for _ in info.params)}]"
+        raise RSError(f"'{name}' takes parameters ({', '.join(info.params)}); "
+                      f"explore an instance with -e '{example}'")
+    return model, A.Instance(name)
+
+
+def explore_term(program: A.Program | str, expr: str, **options: object) -> Exploration:
+    """Explore the term ``expr`` in the context of ``program`` (text or parsed)."""
+    from ..syntax.parser import parse_program
+
+    prog = parse_program(program) if isinstance(program, str) else program
+    model, term = resolve_target(prog, None, expr)
+    compiler = Compiler(model)
+    node = compiler.term(term)
+    return explore(node, model, compiler=compiler, **options)  # type: ignore[arg-type]
+
+
+def explore_definition(program: A.Program | str, name: str, **options: object) -> Exploration:
+    """Explore definition ``name`` of ``program``."""
+    from ..syntax.parser import parse_program
+
+    prog = parse_program(program) if isinstance(program, str) else program
+    model, term = resolve_target(prog, name, None)
+    compiler = Compiler(model)
+    node = compiler.term(term)
+    return explore(node, model, compiler=compiler, **options)  # type: ignore[arg-type]

@@ -1,0 +1,83 @@
+"""DOT text for LTSs, written directly; the ``dot`` program is called only to render.
+
+Ended states are drawn as double circles (green for ok, red for abort) and, as SPEC
+section 5 asks of edge-only formats, carry a self-loop labelled ``ok`` or ``abort``.
+
+Examples
+--------
+>>> from ..semantics.lts import LTS, OK, RUNNING
+>>> lts = LTS.from_edges(2, [(0, "a?1", 1)], status=[RUNNING, OK])
+>>> print(lts_to_dot(lts, name="demo"))  # doctest: +ELLIPSIS
+digraph "demo" {
+...
+  s0 -> s1 [label="a?1"];
+  s1 -> s1 [label="ok", style=dashed];
+}
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from collections.abc import Callable
+
+from ..errors import RSError
+from ..semantics.lts import ABORT, LTS, OK
+
+__all__ = ["DotUnavailable", "lts_to_dot", "render_svg"]
+
+MAX_DRAWN_STATES = 2_000
+
+
+class DotUnavailable(RSError):
+    """Graphviz's ``dot`` is not installed."""
+
+
+def _quote(text: str) -> str:
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+def lts_to_dot(lts: LTS, name: str = "lts",
+               describe: Callable[[int], str] | None = None) -> str:
+    """DOT text of ``lts``; ``describe(state)`` gives optional state tooltips/labels."""
+    if lts.num_states > MAX_DRAWN_STATES:
+        raise RSError(f"the LTS has {lts.num_states} states; drawing is limited to "
+                      f"{MAX_DRAWN_STATES} (export .aut instead)")
+    lines = [f"digraph {_quote(name)} {{", "  rankdir=LR;",
+             '  node [shape=circle, fontname="Helvetica", fontsize=10, width=0.3];',
+             '  edge [fontname="Helvetica", fontsize=9];',
+             '  start [shape=point, width=0.08];', f"  start -> s{lts.initial};"]
+    for s in range(lts.num_states):
+        st = int(lts.status[s])
+        attrs = [f"label={_quote(str(s))}"]
+        if describe is not None:
+            attrs.append(f"tooltip={_quote(describe(s))}")
+        if st == OK:
+            attrs += ["shape=doublecircle", 'color="#1a7f37"', 'fontcolor="#1a7f37"']
+        elif st == ABORT:
+            attrs += ["shape=doublecircle", 'color="#cf222e"', 'fontcolor="#cf222e"']
+        lines.append(f"  s{s} [{', '.join(attrs)}];")
+    for s, label, t in lts.transitions():
+        style = ', color="#888888"' if label in ("tau", "tick") else ""
+        lines.append(f"  s{s} -> s{t} [label={_quote(label)}{style}];")
+    for s in range(lts.num_states):
+        st = int(lts.status[s])
+        if st in (OK, ABORT):
+            word = "ok" if st == OK else "abort"
+            lines.append(f"  s{s} -> s{s} [label={_quote(word)}, style=dashed];")
+    lines.append("}")
+    return "\n".join(lines)
+
+
+def render_svg(dot_text: str) -> str:
+    """Render DOT text to SVG text with graphviz's ``dot``."""
+    exe = shutil.which("dot")
+    if exe is None:
+        raise DotUnavailable(
+            "graphviz's `dot` is not installed, so no SVG can be drawn; install the "
+            "Debian package graphviz (`make setup` does it where it can) or use --dot")
+    proc = subprocess.run([exe, "-Tsvg"], input=dot_text, capture_output=True, text=True,
+                          timeout=120, check=False)
+    if proc.returncode != 0:
+        raise RSError(f"dot failed: {proc.stderr.strip()[:200]}")
+    return proc.stdout
