@@ -41,6 +41,7 @@ from .leaves import (
     RanNode,
 )
 from .sequential import InstanceNode, SeqNode
+from .sharing import ScopeNode, SharedRef
 
 __all__ = ["Compiler", "free_vars"]
 
@@ -82,6 +83,11 @@ class Compiler:
         self.base_env: dict[str, Value] = dict(model.enum_constants)
         self._bodies: dict[tuple[object, ...], Node] = {}
         self._iface: dict[int, Interface] = {}
+        self._scopes: list[tuple[int, dict[A.Term, int]]] = []
+        self._compiling: set[int] = set()
+        self._next_key = 0
+        self._scope_counter = 0
+        self.warnings: list[str] = []
         self.uses_exists = False
         self.tracked: set[str] = set()
         dynamic = False
@@ -127,7 +133,17 @@ class Compiler:
         self.note_term(t)
         return self._term(t, dict(rename or {}), needed)
 
-    def _term(self, t: A.Term, rename: dict[str, str], needed: frozenset[str]) -> Node:
+    def _term(self, t: A.Term, rename: dict[str, str], needed: frozenset[str],
+              nested: bool = False) -> Node:
+        """``nested``: ``t`` is a direct component of a concurrent composition."""
+        ref = self._shared_ref(t, rename, needed)
+        if ref is not None:
+            return ref
+        node = self._term_inner(t, rename, needed, nested)
+        return node
+
+    def _term_inner(self, t: A.Term, rename: dict[str, str], needed: frozenset[str],
+                    nested: bool) -> Node:
         if isinstance(t, A.Primitive):
             return self._primitive(t, rename, needed)
         if isinstance(t, A.Instance):
@@ -140,11 +156,13 @@ class Compiler:
             from_caller = free_vars(t.right)
             if t.op == ":":
                 from_caller = from_caller - bound_names(t.left)
-            return SeqNode(t.op, left, right, tuple(sorted(from_caller)), keep, needed)
+            seq = SeqNode(t.op, left, right, tuple(sorted(from_caller)), keep, needed)
+            seq.has_refs = _refs(left) or _refs(right)
+            return seq
         if isinstance(t, A.Compose) and t.op in ("::", ":;"):
             return self._recurring(t, rename, needed)
         if is_concurrent(t):
-            return self._concurrent(t, rename, needed)
+            return self._concurrent(t, rename, needed, nested)
         raise TypeError(f"not a term: {t!r}")
 
     def _primitive(self, t: A.Primitive, rename: dict[str, str],
@@ -234,15 +252,35 @@ class Compiler:
                                    {p: ("ext", p) for p in (*self_iface.ins, *self_iface.outs)}]
             node.right = ConcNode("net", [q, node], maps, [], 0, tuple(w.ext_ins),
                                   tuple(w.ext_outs), needed)
+            node.right.has_refs = _refs(q) or _refs(left)
+        node.has_refs = _refs(q) or _refs(left)
+        if isinstance(node.right, SeqNode):
+            node.right.has_refs = node.has_refs
         return node
 
-    def _concurrent(self, t: A.Term, rename: dict[str, str], needed: frozenset[str]) -> Node:
+    def _concurrent(self, t: A.Term, rename: dict[str, str], needed: frozenset[str],
+                    nested: bool) -> Node:
         comps, conn, expose, hide = concurrent_parts(t)
         ifaces = [self.interface(c) for c in comps]
         w = wire(ifaces, comps, conn, expose, hide)
         if w.diagnostics:
             raise RSStaticError(list(w.diagnostics))
-        nodes = [self._term(c, {}, needed) for c in comps]
+        scope = None if nested else self._open_scope(comps, ifaces)
+        try:
+            inner: dict[int, Node] = {}
+            fvs: dict[int, tuple[str, ...]] = {}
+            if scope is not None:
+                for key_id, (key_term, results) in scope.items():
+                    self._compiling.add(key_id)
+                    try:
+                        inner[key_id] = self._term(key_term, {}, results)
+                    finally:
+                        self._compiling.discard(key_id)
+                    fvs[key_id] = tuple(sorted(free_vars(key_term)))
+            nodes = [self._term(c, {}, needed, nested=True) for c in comps]
+        finally:
+            if scope is not None:
+                self._scopes.pop()
         slot_of: dict[tuple[int, str], int] = {}
         groups: list[tuple[str, int, tuple[int, ...]]] = []
 
@@ -269,10 +307,126 @@ class Compiler:
                     maps[i][p] = ("ext", rename.get(outer, outer))
         iface = w.interface
         kind = "asm" if hide else ("net" if not isinstance(t, A.Compose) else t.op)
-        return ConcNode(kind, nodes, maps, groups, len(slot_of) + len(hidden),
-                        tuple(rename.get(p, p) for p in iface.ins),
-                        tuple(rename.get(p, p) for p in iface.outs), needed,
-                        scope_exists=hide and self.uses_exists)
+        args = (kind, nodes, maps, groups, len(slot_of) + len(hidden),
+                tuple(rename.get(p, p) for p in iface.ins),
+                tuple(rename.get(p, p) for p in iface.outs), needed)
+        if scope:
+            return ScopeNode(*args, scope_exists=hide and self.uses_exists,
+                             scope=self._scope_counter, inner=inner, fvs=fvs,
+                             base_env=self.base_env)
+        node = ConcNode(*args, scope_exists=hide and self.uses_exists)
+        node.has_refs = any(_refs(n) for n in nodes)
+        return node
+
+    # ------------------------------------------------------- Definition 7 sharing
+    def _open_scope(self, comps: list[A.Term], ifaces: list[Interface]
+                    ) -> dict[int, tuple[A.Term, frozenset[str]]] | None:
+        """Find the subterms shared by two or more flattened components; push a scope."""
+        flat: list[tuple[int, A.Term]] = []
+
+        def flatten(t: A.Term, direct: int) -> None:
+            if is_concurrent(t):
+                for c in concurrent_parts(t)[0]:
+                    flatten(c, direct)
+            else:
+                flat.append((direct, t))
+
+        for d, c in enumerate(comps):
+            flatten(c, d)
+        seen_in: dict[A.Term, set[int]] = {}
+        occurrences: dict[A.Term, list[tuple[int, A.Term]]] = {}
+        for fi, (d, c) in enumerate(flat):
+            for s in A.subterms(c):
+                k = share_key(s)
+                if k in self._shared_keys():
+                    continue
+                seen_in.setdefault(k, set()).add(fi)
+                occurrences.setdefault(k, []).append((d, s))
+        keys: dict[int, tuple[A.Term, frozenset[str]]] = {}
+        by_key: dict[A.Term, int] = {}
+        for k, members in seen_in.items():
+            if len(members) < 2:
+                continue
+            ok = True
+            for d, s in occurrences[k]:
+                inner = self.interface(s)
+                if not (set(inner.ins) <= set(ifaces[d].ins)
+                        and set(inner.outs) <= set(ifaces[d].outs)):
+                    ok = False
+                    self.warnings.append(
+                        f"Definition 7 not applied to '{_short(s)}': one of its ports is "
+                        "connected or hidden inside a component, so the copies cannot be "
+                        "one SI; they run as distinct SIs")
+                    break
+            if not ok:
+                continue
+            key_id = self._next_key
+            self._next_key += 1
+            sample = occurrences[k][0][1]
+            keys[key_id] = (canonical_results(sample), frozenset(bound_names(
+                canonical_results(sample))))
+            by_key[k] = key_id
+        if not keys:
+            return None
+        self._scope_counter += 1
+        self._scopes.append((self._scope_counter, by_key))
+        return keys
+
+    def _shared_keys(self) -> set[A.Term]:
+        out: set[A.Term] = set()
+        for _, by_key in self._scopes:
+            out.update(by_key)
+        return out
+
+    def _shared_ref(self, t: A.Term, rename: dict[str, str], needed: frozenset[str]
+                    ) -> Node | None:
+        if not self._scopes:
+            return None
+        k = share_key(t)
+        for scope_id, by_key in self._scopes:  # the outermost scope that shares t wins
+            key_id = by_key.get(k)
+            if key_id is None or key_id in self._compiling:
+                continue
+            if isinstance(t, A.Instance | A.Primitive):
+                result_map = tuple((f"__r{i}", r) for i, r in enumerate(t.results))
+            else:
+                result_map = tuple((n, n) for n in sorted(bound_names(t)))
+            iface = self.interface(t)
+            return SharedRef(scope_id, key_id, tuple(sorted(free_vars(t))), result_map,
+                             needed, tuple(rename.get(p, p) for p in iface.ins),
+                             tuple(rename.get(p, p) for p in iface.outs))
+        return None
+
+
+def share_key(t: A.Term) -> A.Term:
+    """What Definition 7 compares: the term, without the result names and label of an
+    instance or primitive at its top (so ``Select<x>`` and ``Select<y>`` are one)."""
+    if isinstance(t, A.Instance):
+        return A.Instance(t.name, t.args, t.ins, t.outs)
+    if isinstance(t, A.Primitive):
+        return A.Primitive(t.name, t.args)
+    return t
+
+
+def canonical_results(t: A.Term) -> A.Term:
+    """The shared SI's term: top-level results renamed ``__r0, __r1, ...``."""
+    if isinstance(t, A.Instance):
+        return A.Instance(t.name, t.args, t.ins, t.outs,
+                          tuple(f"__r{i}" for i in range(len(t.results))))
+    if isinstance(t, A.Primitive):
+        return A.Primitive(t.name, t.args, tuple(f"__r{i}" for i in range(len(t.results))))
+    return t
+
+
+def _refs(node: Node) -> bool:
+    return bool(getattr(node, "has_refs", False))
+
+
+def _short(t: A.Term) -> str:
+    from ..syntax.printer import format_term
+
+    text = format_term(t)
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def _port_name(t: A.Primitive) -> str:

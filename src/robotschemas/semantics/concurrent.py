@@ -118,9 +118,17 @@ class ConcNode(Node):
 
     # ------------------------------------------------------------------- steps
     def steps(self, st: State, view: View, ctx: Ctx) -> list[Step]:
-        _, comps, slots = st
-        were = frozenset(i for i, c in enumerate(comps) if is_ended(c))
-        out: list[Step] = []
+        were = frozenset(i for i, c in enumerate(st[1]) if is_ended(c))
+        return [(lab, self._settle(comps, slots, were, ctx), up, urg)
+                for lab, comps, slots, up, urg in self.raw_steps(st, view, ctx)]
+
+    def raw_steps(self, st: State, view: View, ctx: Ctx
+                  ) -> list[tuple[str, tuple[State, ...], tuple[Value | None, ...],
+                                  tuple[tuple[str, Value | None], ...], int]]:
+        """Steps of the components and transfers, before reacting to ends."""
+        comps, slots = st[1], st[2]
+        out: list[tuple[str, tuple[State, ...], tuple[Value | None, ...],
+                        tuple[tuple[str, Value | None], ...], int]] = []
         pushed = False
         if self.scope_exists:
             alive: set[str] = set()
@@ -131,7 +139,7 @@ class ConcNode(Node):
             pushed = True
         try:
             for i, cs in enumerate(comps):
-                if i in were:
+                if is_ended(cs):
                     continue
                 pm = self.port_maps[i]
                 cview: dict[str, Value] = {}
@@ -152,9 +160,8 @@ class ConcNode(Node):
                             else:
                                 up.append((ref, v))  # type: ignore[arg-type]
                         new_slots = tuple(ls)
-                    new_comps = comps[:i] + (ns,) + comps[i + 1:]
                     label = TAU if self.hide and lab != TAU else lab
-                    out.append((label, self._settle(new_comps, new_slots, were, ctx),
+                    out.append((label, comps[:i] + (ns,) + comps[i + 1:], new_slots,
                                 tuple(up), urg))
         finally:
             if pushed:
@@ -168,8 +175,29 @@ class ConcNode(Node):
             for t in targets:
                 ls[t] = v
             label = TAU if self.hide else f"{name}.{format_value(v)}"
-            out.append((label, (self, comps, tuple(ls)), (), URGENT))
+            out.append((label, comps, tuple(ls), (), URGENT))
         return out
+
+    # ------------------------------------------------- Definition 7 references
+    has_refs = False
+
+    def refresh(self, st: State, ctx: Ctx) -> list[State]:
+        from .sharing import refresh
+
+        were = frozenset(i for i, c in enumerate(st[1]) if is_ended(c))
+        options: list[tuple[State, ...]] = [()]
+        for c in st[1]:
+            nexts = refresh(c, ctx)
+            options = [o + (n,) for o in options for n in nexts]
+        if len(options) == 1 and options[0] == st[1]:
+            return [st]
+        return [self._settle(o, st[2], were, ctx) for o in options]
+
+    def collect_refs(self, st: State, out: dict[object, int]) -> None:
+        from .sharing import collect
+
+        for c in st[1]:
+            collect(c, out)
 
     # -------------------------------------------------------------------- time
     def tick(self, st: State, ctx: Ctx) -> list[State]:

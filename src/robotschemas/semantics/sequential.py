@@ -101,6 +101,22 @@ class SeqNode(Node):
         child = st[2]
         return [w for ns in child[0].tick(child, ctx) for w in self._wrap(st, ns, ctx)]
 
+    has_refs = False
+
+    def refresh(self, st: State, ctx: Ctx) -> list[State]:
+        from .sharing import refresh
+
+        child = st[2]
+        nexts = refresh(child, ctx)
+        if nexts == [child]:
+            return [st]
+        return [w for ns in nexts for w in self._wrap(st, ns, ctx)]
+
+    def collect_refs(self, st: State, out: dict[object, int]) -> None:
+        from .sharing import collect
+
+        collect(st[2], out)
+
     def kill(self, st: State, ctx: Ctx) -> Binds:
         child = st[2]
         binds = child[0].kill(child, ctx)

@@ -1,0 +1,391 @@
+"""Definition 7: identical terms in different components of a concurrent composition
+denote ONE schema instance.
+
+The outermost concurrent composition of a chain (nested networks, assemblages, ``##``
+and ``#`` flattened) is a *scope*.  A subterm that occurs in two or more of its flattened
+components (instances and primitives compared without their result names and labels, so
+``Select[phi, N]<x>`` and ``Select[phi, N]<y>`` are identical, as in the paper's (21))
+is compiled to a :class:`SharedRef`.  The scope's state holds a table of shared SIs:
+the first activation creates the SI, a later one attaches to it and sees its run, its
+end and its bindings (if it has ended already, the activation ends at once with that
+outcome); an activation in the component that created an SI which has since ended (the
+second ``A`` of ``A ; A``) creates a new SI.  When a context holding a reference is
+killed while the SI runs, the SI is killed for every context.  All of this takes no
+step: after every step the scope *normalises* its state (creates, resolves, kills)
+until nothing changes.
+
+A shared SI uses the ports of the component that created it; the compiler shares only
+subterms whose ports are ports of every component they occur in.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+from ..expressions import Value
+from .concurrent import ConcNode
+from .core import ABORT, Binds, Ctx, Node, State, Step, View, ended, is_ended, merge_binds, project
+
+__all__ = ["ScopeNode", "SharedRef", "refresh"]
+
+Entry = tuple[object, int, State, int]  # key, creator component, SI state, live refs
+MAX_ROUNDS = 50
+
+
+def refresh(st: State, ctx: Ctx) -> list[State]:
+    """Re-examine ``st`` after shared SIs changed (see :class:`SharedRef`)."""
+    if is_ended(st) or not getattr(st[0], "has_refs", False):
+        return [st]
+    return st[0].refresh(st, ctx)  # type: ignore[no-any-return]
+
+
+def collect(st: State, out: dict[object, int]) -> None:
+    """Count the live references to shared SIs inside ``st``."""
+    if is_ended(st) or not getattr(st[0], "has_refs", False):
+        return
+    st[0].collect_refs(st, out)
+
+
+class SharedRef(Node):
+    """An occurrence of a shared subterm.  State: ``(self, key)`` while attached."""
+
+    has_refs = True
+
+    def __init__(self, scope: int, key_id: int, fv: tuple[str, ...],
+                 result_map: tuple[tuple[str, str], ...], needed: frozenset[str],
+                 ins: tuple[str, ...], outs: tuple[str, ...]) -> None:
+        self.scope = scope
+        self.key_id = key_id
+        self.fv = fv
+        self.result_map = result_map  # (name in the SI's outcome, name here)
+        self.needed = needed
+        self.ins = ins
+        self.outs = outs
+
+    def key(self, env: Mapping[str, Value]) -> object:
+        return (self.key_id, tuple(env.get(v) for v in self.fv))
+
+    def _map(self, binds: Binds) -> Binds:
+        d = dict(binds)
+        return tuple(sorted((mine, d[theirs]) for theirs, mine in self.result_map
+                            if theirs in d and mine in self.needed))
+
+    def _table(self, ctx: Ctx) -> dict[object, Entry]:
+        for scope, table in reversed(ctx.shared):
+            if scope == self.scope:
+                return table  # type: ignore[no-any-return]
+        return {}
+
+    def start(self, env: Mapping[str, Value], ctx: Ctx) -> list[State]:
+        return [(self, self.key(env))]
+
+    def refresh(self, st: State, ctx: Ctx) -> list[State]:
+        entry = self._table(ctx).get(st[1])
+        if entry is not None and is_ended(entry[2]) and entry[3] >= 0:
+            return [ended(entry[2][1], self._map(entry[2][2]))]
+        return [st]
+
+    def collect_refs(self, st: State, out: dict[object, int]) -> None:
+        out[st[1]] = out.get(st[1], 0) + 1
+
+    def kill(self, st: State, ctx: Ctx) -> Binds:
+        entry = self._table(ctx).get(st[1])
+        if entry is None:
+            return ()
+        si = entry[2]
+        return self._map(si[2] if is_ended(si) else si[0].kill(si, ctx))
+
+    def live(self, st: State) -> int:
+        return 0  # counted once, in the scope's table
+
+    def describe(self, st: State) -> str:
+        return f"&{st[1]!r}"
+
+
+class ScopeNode(ConcNode):
+    """A concurrent composition that owns a table of shared SIs.
+
+    State: ``(self, component_states, owned_slots, entries)``; ``entries`` is sorted by
+    key.  ``inner[key_id]`` is the node of shared term ``key_id`` and ``fv[key_id]`` its
+    free names; ``home`` maps a key id to the component whose port map it uses.
+    """
+
+    has_refs = True
+
+    def __init__(self, *args: object, scope: int, inner: Mapping[int, Node],
+                 fvs: Mapping[int, tuple[str, ...]], base_env: Mapping[str, Value],
+                 **kw: object) -> None:
+        super().__init__(*args, **kw)  # type: ignore[arg-type]
+        self.scope = scope
+        self.inner = dict(inner)
+        self.fvs = dict(fvs)
+        self.key_ids = frozenset(self.inner)
+        self.base_env = dict(base_env)
+        self.collapsible = [False] * len(self.comps)
+
+    # ------------------------------------------------------------ normalising
+    def _normalise(self, comps: tuple[State, ...], slots: tuple[Value | None, ...],
+                   entries: dict[object, Entry], were: frozenset[int],
+                   ctx: Ctx) -> list[State]:
+        todo = [(comps, dict(entries))]
+        done: list[State] = []
+        rounds = 0
+        while todo:
+            comps, table = todo.pop()
+            rounds += 1
+            if rounds > MAX_ROUNDS * 10:
+                raise RuntimeError("Definition 7 normalisation does not settle")
+            where: dict[object, set[int]] = {}
+            counts: dict[object, int] = {}
+            mine = self.key_ids
+            for i, c in enumerate(comps):
+                found: dict[object, int] = {}
+                collect(c, found)
+                for key, n in found.items():
+                    if key[0] in mine:  # type: ignore[index]
+                        where.setdefault(key, set()).add(i)
+                        counts[key] = counts.get(key, 0) + n
+            for key, e in table.items():  # references held by shared SIs themselves
+                found = {}
+                collect(e[2], found)
+                for k2, n in found.items():
+                    if k2[0] in mine:  # type: ignore[index]
+                        where.setdefault(k2, set()).add(e[1])
+                        counts[k2] = counts.get(k2, 0) + n
+            # 1. create the SIs that new references ask for
+            created = False
+            for key, members in sorted(where.items(), key=lambda kv: repr(kv[0])):
+                e = table.get(key)
+                if e is None or (is_ended(e[2]) and e[3] < 0 and members == {e[1]}):
+                    key_id, values = key  # type: ignore[misc]
+                    env = dict(self.base_env)
+                    env.update((n, v) for n, v in zip(self.fvs[key_id], values, strict=True)
+                               if v is not None)
+                    creator = min(members)
+                    firsts = self._with_table(table, ctx, lambda k=key_id, env=env:
+                                              self.inner[k].start(env, ctx))
+                    for f in firsts[1:]:
+                        t2 = dict(table)
+                        t2[key] = (key, creator, f, counts.get(key, 0))
+                        todo.append((comps, t2))
+                    table[key] = (key, creator, firsts[0], counts.get(key, 0))
+                    created = True
+                    break
+            if created:
+                todo.append((comps, table))
+                continue
+            # 2. a reference gone while its SI runs was killed: kill the SI for everyone
+            killed = False
+            for key, e in list(table.items()):
+                if not is_ended(e[2]) and counts.get(key, 0) < e[3]:
+                    binds = self._with_table(table, ctx, lambda: e[2][0].kill(e[2], ctx))
+                    table[key] = (key, e[1], ended(ABORT, binds), 0)
+                    killed = True
+            # 3. resolve references to ended SIs (in components and in shared SIs)
+            resolved = False
+            if any(is_ended(e[2]) and counts.get(k, 0) > 0 for k, e in table.items()):
+                options = self._with_table(table, ctx, lambda: self._refresh_all(comps, table,
+                                                                                 ctx))
+                if len(options) > 1 or options[0] != (comps, table):
+                    for opt in options[1:]:
+                        todo.append(opt)
+                    comps, table = options[0]
+                    resolved = True
+            if killed or resolved:
+                todo.append((comps, table))
+                continue
+            # settled: remember the live reference counts; -1 marks "ended, unresolved
+            # references are new activations"
+            final = {k: (k, e[1], e[2], counts.get(k, 0) if not is_ended(e[2]) else -1)
+                     for k, e in table.items()}
+            done.append(self._settle_scope(comps, slots, final, were, ctx))
+        return done
+
+    def _refresh_all(self, comps: tuple[State, ...], table: dict[object, Entry], ctx: Ctx
+                     ) -> list[tuple[tuple[State, ...], dict[object, Entry]]]:
+        for k, e in table.items():
+            if is_ended(e[2]):
+                table[k] = (k, e[1], e[2], 0)  # visible to refresh
+        options: list[tuple[State, ...]] = [()]
+        for c in comps:
+            nexts = refresh(c, ctx)
+            options = [o + (n,) for o in options for n in nexts]
+        results = []
+        for o in options:
+            t2 = dict(table)
+            for k, e in table.items():
+                if not is_ended(e[2]):
+                    nx = refresh(e[2], ctx)
+                    t2[k] = (k, e[1], nx[0], e[3])
+            results.append((o, t2))
+        return results
+
+    def _with_table(self, table: dict[object, Entry], ctx: Ctx, fn):  # type: ignore[no-untyped-def]
+        ctx.shared.append((self.scope, table))
+        try:
+            return fn()
+        finally:
+            ctx.shared.pop()
+
+    def _settle_scope(self, comps: tuple[State, ...], slots: tuple[Value | None, ...],
+                      table: dict[object, Entry], were: frozenset[int], ctx: Ctx) -> State:
+        entries = tuple(sorted(table.values(), key=lambda e: repr(e[0])))
+        ctx.shared.append((self.scope, table))
+        try:
+            st = self._settle(comps, slots, were, ctx)
+        finally:
+            ctx.shared.pop()
+        if is_ended(st):
+            # the scope ends: every shared SI still running is killed with it
+            binds: Binds = st[2]
+            for e in entries:
+                if not is_ended(e[2]):
+                    binds = merge_binds(binds, self._with_table(
+                        table, ctx, lambda e=e: e[2][0].kill(e[2], ctx)))  # type: ignore[misc]
+            return ended(st[1], project(binds, self.needed))
+        return (self, st[1], st[2], entries)
+
+    # ---------------------------------------------------------------- protocol
+    def start(self, env: Mapping[str, Value], ctx: Ctx) -> list[State]:
+        options: list[tuple[State, ...]] = [()]
+        for c in self.comps:
+            firsts = c.start(env, ctx)
+            options = [o + (f,) for o in options for f in firsts]
+        empty: tuple[Value | None, ...] = (None,) * self.num_slots
+        out: list[State] = []
+        for o in options:
+            out.extend(self._normalise(o, empty, {}, frozenset(), ctx))
+        return out
+
+    def _table_of(self, st: State) -> dict[object, Entry]:
+        return {e[0]: e for e in st[3]}
+
+    def steps(self, st: State, view: View, ctx: Ctx) -> list[Step]:
+        table = self._table_of(st)
+        plain = (self, st[1], st[2])
+        ctx.shared.append((self.scope, table))
+        try:
+            raw = [(lab, comps, slots, up, urg, table)
+                   for lab, comps, slots, up, urg in self.raw_steps(plain, view, ctx)]
+            raw.extend(self._entry_steps(st, view, table, ctx))
+        finally:
+            ctx.shared.pop()
+        were = frozenset(i for i, c in enumerate(st[1]) if is_ended(c))
+        out: list[Step] = []
+        for lab, comps, slots, up, urg, tab in raw:
+            for w in self._normalise(comps, slots, tab, were, ctx):
+                out.append((lab, w, up, urg))
+        return out
+
+    def _entry_steps(self, st: State, view: View, table: dict[object, Entry], ctx: Ctx
+                     ) -> list[tuple[str, tuple[State, ...], tuple[Value | None, ...],
+                                     tuple[tuple[str, Value | None], ...], int,
+                                     dict[object, Entry]]]:
+        out = []
+        _, comps, slots, entries = st
+        for e in entries:
+            si = e[2]
+            if is_ended(si):
+                continue
+            pm = self.port_maps[e[1]]
+            where = {p: (own, ref) for p, own, ref in pm}
+            cview: dict[str, Value] = {}
+            for p in (*si[0].ins, *si[0].outs):
+                if p not in where:
+                    continue
+                own, ref = where[p]
+                v = slots[ref] if own else view.get(ref)  # type: ignore[arg-type,index]
+                if v is not None:
+                    cview[p] = v
+            for lab, ns, eff, urg in si[0].steps(si, cview, ctx):
+                ls = list(slots)
+                up: list[tuple[str, Value | None]] = []
+                for p, v in eff:
+                    own, ref = where[p]
+                    if own:
+                        ls[ref] = v  # type: ignore[index]
+                    else:
+                        up.append((ref, v))  # type: ignore[arg-type]
+                label = "tau" if self.hide and lab != "tau" else lab
+                t2 = dict(table)
+                t2[e[0]] = (e[0], e[1], ns, e[3])
+                out.append((label, comps, tuple(ls), tuple(up), urg, t2))
+        return out
+
+    def tick(self, st: State, ctx: Ctx) -> list[State]:
+        table = self._table_of(st)
+        were = frozenset(i for i, c in enumerate(st[1]) if is_ended(c))
+        ctx.shared.append((self.scope, table))
+        try:
+            options: list[tuple[tuple[State, ...], dict[object, Entry]]] = [((), table)]
+            for c in st[1]:
+                nexts = [c] if is_ended(c) else c[0].tick(c, ctx)
+                options = [(o + (n,), t) for o, t in options for n in nexts]
+            for e in st[3]:
+                if is_ended(e[2]):
+                    continue
+                nexts = e[2][0].tick(e[2], ctx)
+                new_options = []
+                for o, t in options:
+                    for n in nexts:
+                        t2 = dict(t)
+                        t2[e[0]] = (e[0], e[1], n, e[3])
+                        new_options.append((o, t2))
+                options = new_options
+        finally:
+            ctx.shared.pop()
+        out: list[State] = []
+        for o, t in options:
+            out.extend(self._normalise(o, st[2], t, were, ctx))
+        return out
+
+    def refresh(self, st: State, ctx: Ctx) -> list[State]:
+        """An outer scope resolved some of its references inside this one."""
+        table = self._table_of(st)
+        options: list[tuple[State, ...]] = [()]
+        for c in st[1]:
+            nexts = refresh(c, ctx)
+            options = [o + (n,) for o in options for n in nexts]
+        for k, e in list(table.items()):
+            if not is_ended(e[2]):
+                table[k] = (k, e[1], refresh(e[2], ctx)[0], e[3])
+        if len(options) == 1 and options[0] == st[1] and table == self._table_of(st):
+            return [st]
+        were = frozenset(i for i, c in enumerate(st[1]) if is_ended(c))
+        out: list[State] = []
+        for o in options:
+            out.extend(self._normalise(o, st[2], table, were, ctx))
+        return out
+
+    def collect_refs(self, st: State, out: dict[object, int]) -> None:
+        for c in st[1]:  # references of outer scopes that sit inside this one
+            collect(c, out)
+        for e in st[3]:
+            collect(e[2], out)
+
+    def kill(self, st: State, ctx: Ctx) -> Binds:
+        table = self._table_of(st)
+        binds = self._with_table(table, ctx, lambda: self._binds(st[1], ctx))
+        for e in st[3]:
+            if not is_ended(e[2]):
+                binds = merge_binds(binds, self._with_table(
+                    table, ctx, lambda e=e: e[2][0].kill(e[2], ctx)))  # type: ignore[misc]
+        return project(binds, self.needed)
+
+    def live(self, st: State) -> int:
+        n = ConcNode.live(self, (self, st[1], st[2]))
+        return n + sum(int(e[2][0].live(e[2])) for e in st[3] if not is_ended(e[2]))
+
+    def alive_schemas(self, st: State, out: set[str]) -> None:
+        ConcNode.alive_schemas(self, (self, st[1], st[2]), out)
+        if self.kind != "asm":
+            for e in st[3]:
+                if not is_ended(e[2]):
+                    e[2][0].alive_schemas(e[2], out)
+
+    def describe(self, st: State) -> str:
+        text = ConcNode.describe(self, (self, st[1], st[2]))
+        shared = [e[2][0].describe(e[2]) if not is_ended(e[2]) else
+                  ("ok" if e[2][1] == 1 else "abort") for e in st[3]]
+        return text + (" shared{" + "; ".join(shared) + "}" if shared else "")
+
