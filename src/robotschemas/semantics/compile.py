@@ -88,6 +88,9 @@ class Compiler:
         self._next_key = 0
         self._scope_counter = 0
         self.warnings: list[str] = []
+        #: whether some state can hold ever more instances (``::``, or recursion through
+        #: a concurrent composition): only then is the live-instance bound checked
+        self.may_grow = False
         self.uses_exists = False
         self.tracked: set[str] = set()
         dynamic = False
@@ -236,6 +239,8 @@ class Compiler:
                             t.name in self.tracked, iface_ins, iface_outs, self.base_env)
 
     def _recurring(self, t: A.Compose, rename: dict[str, str], needed: frozenset[str]) -> Node:
+        if t.op == "::":
+            self.may_grow = True
         # P :: Q = P : (Q, P :: Q)      P :; Q = P : (Q ; P :; Q)      (32), (34)
         keep = needed & bound_names(t.left)
         left = self._term(t.left, rename, keep | free_vars(t.right))
@@ -278,6 +283,10 @@ class Compiler:
                         self._compiling.discard(key_id)
                     fvs[key_id] = tuple(sorted(free_vars(key_term)))
             nodes = [self._term(c, {}, needed, nested=True) for c in comps]
+            if any(isinstance(s, A.Instance) and self.model.schemas.get(s.name) is not None
+                   and self.model.schemas[s.name].body is not None
+                   for c in comps for s in A.subterms(c)):
+                self.may_grow = True  # a definition inside may recurse through here
         finally:
             if scope is not None:
                 self._scopes.pop()

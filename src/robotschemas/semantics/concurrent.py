@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from ..expressions import Value, format_value
-from .core import ABORT, OK, TAU, URGENT, Binds, Ctx, Node, State, Step, View, ended, is_ended, merge_binds, project
+from .core import ABORT, ENDED, OK, TAU, URGENT, Binds, Ctx, Node, State, Step, View, ended, is_ended, merge_binds, project
 
 __all__ = ["ConcNode", "PortMap"]
 
@@ -47,6 +47,9 @@ class ConcNode(Node):
         self.port_maps = [
             [(p, m[0] == "own", m[1]) for p, m in pm.items()] for pm in port_maps
         ]
+        self.where = [{p: (own, ref) for p, own, ref in pm} for pm in self.port_maps]
+        self._cache: dict[object, list[tuple[str, State, tuple[tuple[int, Value | None], ...],
+                                              tuple[tuple[str, Value | None], ...], int]]] = {}
         self.groups = tuple(groups)
         self.num_slots = num_slots
         self.ins = ins
@@ -118,17 +121,25 @@ class ConcNode(Node):
 
     # ------------------------------------------------------------------- steps
     def steps(self, st: State, view: View, ctx: Ctx) -> list[Step]:
-        were = frozenset(i for i, c in enumerate(st[1]) if is_ended(c))
-        return [(lab, self._settle(comps, slots, were, ctx), up, urg)
-                for lab, comps, slots, up, urg in self.raw_steps(st, view, ctx)]
+        were: frozenset[int] | None = None
+        out: list[Step] = []
+        for lab, comps, slots, up, urg, changed in self.raw_steps(st, view, ctx):
+            if changed < 0 or comps[changed][0] is not ENDED:
+                out.append((lab, (self, comps, slots), up, urg))  # nothing has ended
+                continue
+            if were is None:
+                were = frozenset(i for i, c in enumerate(st[1]) if is_ended(c))
+            out.append((lab, self._settle(comps, slots, were, ctx), up, urg))
+        return out
 
     def raw_steps(self, st: State, view: View, ctx: Ctx
                   ) -> list[tuple[str, tuple[State, ...], tuple[Value | None, ...],
-                                  tuple[tuple[str, Value | None], ...], int]]:
-        """Steps of the components and transfers, before reacting to ends."""
+                                  tuple[tuple[str, Value | None], ...], int, int]]:
+        """Steps of the components and transfers, before reacting to ends; the last
+        field is the index of the component that moved (-1 for a transfer)."""
         comps, slots = st[1], st[2]
         out: list[tuple[str, tuple[State, ...], tuple[Value | None, ...],
-                        tuple[tuple[str, Value | None], ...], int]] = []
+                        tuple[tuple[str, Value | None], ...], int, int]] = []
         pushed = False
         if self.scope_exists:
             alive: set[str] = set()
@@ -137,32 +148,33 @@ class ConcNode(Node):
                     c[0].alive_schemas(c, alive)
             ctx.alive.append(frozenset(alive))
             pushed = True
+        cacheable = not ctx.alive and not ctx.shared
+        cache = self._cache
         try:
             for i, cs in enumerate(comps):
                 if is_ended(cs):
                     continue
                 pm = self.port_maps[i]
-                cview: dict[str, Value] = {}
-                for p, own, ref in pm:
-                    v = slots[ref] if own else view.get(ref)  # type: ignore[arg-type]
-                    if v is not None:
-                        cview[p] = v
-                for lab, ns, eff, urg in cs[0].steps(cs, cview, ctx):
-                    new_slots = slots
-                    up: list[tuple[str, Value | None]] = []
-                    if eff:
-                        where = {p: (own, ref) for p, own, ref in pm}
+                values = tuple([slots[ref] if own else view.get(ref)  # type: ignore[misc]
+                                for _, own, ref in pm])
+                key = (i, cs, values, ctx.timed)
+                moves = cache.get(key) if cacheable else None
+                if moves is None:
+                    moves = self._component_moves(i, cs, values, ctx)
+                    if cacheable and not getattr(cs[0], "has_refs", False):
+                        if len(cache) > 400_000:
+                            cache.clear()
+                        cache[key] = moves
+                head, tail = comps[:i], comps[i + 1:]
+                for label, ns, own_changes, up, urg in moves:
+                    if own_changes:
                         ls = list(slots)
-                        for p, v in eff:
-                            own, ref = where[p]
-                            if own:
-                                ls[ref] = v  # type: ignore[index]
-                            else:
-                                up.append((ref, v))  # type: ignore[arg-type]
+                        for k, v in own_changes:
+                            ls[k] = v
                         new_slots = tuple(ls)
-                    label = TAU if self.hide and lab != TAU else lab
-                    out.append((label, comps[:i] + (ns,) + comps[i + 1:], new_slots,
-                                tuple(up), urg))
+                    else:
+                        new_slots = slots
+                    out.append((label, (*head, ns, *tail), new_slots, up, urg, i))
         finally:
             if pushed:
                 ctx.alive.pop()
@@ -175,8 +187,30 @@ class ConcNode(Node):
             for t in targets:
                 ls[t] = v
             label = TAU if self.hide else f"{name}.{format_value(v)}"
-            out.append((label, comps, tuple(ls), (), URGENT))
+            out.append((label, comps, tuple(ls), (), URGENT, -1))
         return out
+
+    def _component_moves(self, i: int, cs: State, values: tuple[Value | None, ...], ctx: Ctx
+                         ) -> list[tuple[str, State, tuple[tuple[int, Value | None], ...],
+                                         tuple[tuple[str, Value | None], ...], int]]:
+        """The steps of component ``i`` in state ``cs`` whose ports hold ``values``,
+        with their slot effects split into this node's slots and the parent's ports."""
+        pm = self.port_maps[i]
+        cview = {p: v for (p, _, _), v in zip(pm, values, strict=True) if v is not None}
+        where = self.where[i]
+        moves = []
+        for lab, ns, eff, urg in cs[0].steps(cs, cview, ctx):
+            own_changes: list[tuple[int, Value | None]] = []
+            up: list[tuple[str, Value | None]] = []
+            for p, v in eff:
+                own, ref = where[p]
+                if own:
+                    own_changes.append((ref, v))  # type: ignore[arg-type]
+                else:
+                    up.append((ref, v))  # type: ignore[arg-type]
+            label = TAU if self.hide and lab != TAU else lab
+            moves.append((label, ns, tuple(own_changes), tuple(up), urg))
+        return moves
 
     # ------------------------------------------------- Definition 7 references
     has_refs = False

@@ -122,6 +122,8 @@ def explore(
     reason: str | None = None
     write_labels = [[f"{p}?{format_value(v)}" for v in dom] for p, dom in zip(ins, domains,
                                                                              strict=True)]
+    port_index = {p: i for i, p in enumerate(ports)}
+    check_live = max_live is not None and (compiler is None or compiler.may_grow)
 
     def add(s: int, label: str, target: RootState) -> None:
         nonlocal complete, reason
@@ -161,7 +163,7 @@ def explore(
                     ls[j] = None
                     add(s, f"{ports[j]}!{format_value(v)}", (ts, tuple(ls)))
             continue
-        if max_live is not None and ts[0].live(ts) > max_live:
+        if check_live and ts[0].live(ts) > max_live:  # type: ignore[operator]
             complete = False
             reason = f"the live-instance bound ({max_live} instances) was reached"
             frontier.add(s)
@@ -178,7 +180,7 @@ def explore(
                 if eff:
                     ls = list(slots)
                     for p, v in eff:
-                        ls[ports.index(p)] = v
+                        ls[port_index[p]] = v
                     add(s, label, (ns, tuple(ls)))
                 else:
                     add(s, label, (ns, slots))

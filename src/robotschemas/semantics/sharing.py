@@ -266,7 +266,7 @@ class ScopeNode(ConcNode):
         ctx.shared.append((self.scope, table))
         try:
             raw = [(lab, comps, slots, up, urg, table)
-                   for lab, comps, slots, up, urg in self.raw_steps(plain, view, ctx)]
+                   for lab, comps, slots, up, urg, _ in self.raw_steps(plain, view, ctx)]
             raw.extend(self._entry_steps(st, view, table, ctx))
         finally:
             ctx.shared.pop()
