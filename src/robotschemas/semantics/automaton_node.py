@@ -108,7 +108,7 @@ class AutomatonNode(Node):
 
     def _fire(self, t: _Trans, st: State, view: View | None, ctx: Ctx
               ) -> tuple[State, tuple[tuple[str, Value | None], ...]] | None:
-        _, name, args, results, params = st
+        _, _name, args, results, params = st
         if len(t.params) != len(args):
             return None
         env: dict[str, Value] = dict(zip(self.params, params, strict=True))

@@ -17,9 +17,26 @@ same step).  A killed component ends abort at once and keeps the bindings it had
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 from ..expressions import Value, format_value
-from .core import ABORT, ENDED, OK, TAU, URGENT, Binds, Ctx, Node, State, Step, View, ended, is_ended, merge_binds, project
+from .core import (
+    ABORT,
+    ENDED,
+    OK,
+    TAU,
+    URGENT,
+    Binds,
+    Ctx,
+    Node,
+    State,
+    Step,
+    View,
+    ended,
+    is_ended,
+    merge_binds,
+    project,
+)
 
 __all__ = ["ConcNode", "PortMap"]
 
@@ -44,10 +61,12 @@ class ConcNode(Node):
     ) -> None:
         self.kind = kind
         self.comps = tuple(comps)
-        self.port_maps = [
+        # (component port, owned by this node?, slot index or parent port name)
+        self.port_maps: list[list[tuple[str, bool, Any]]] = [
             [(p, m[0] == "own", m[1]) for p, m in pm.items()] for pm in port_maps
         ]
-        self.where = [{p: (own, ref) for p, own, ref in pm} for pm in self.port_maps]
+        self.where: list[dict[str, tuple[bool, Any]]] = [
+            {p: (own, ref) for p, own, ref in pm} for pm in self.port_maps]
         self._cache: dict[object, list[tuple[str, State, tuple[tuple[int, Value | None], ...],
                                               tuple[tuple[str, Value | None], ...], int]]] = {}
         self.groups = tuple(groups)
@@ -70,7 +89,7 @@ class ConcNode(Node):
         options: list[tuple[State, ...]] = [()]
         for c in self.comps:
             firsts = c.start(env, ctx)
-            options = [o + (f,) for o in options for f in firsts]
+            options = [(*o, f) for o in options for f in firsts]
         empty: tuple[Value | None, ...] = (None,) * self.num_slots
         return [self._settle(o, empty, frozenset(), ctx) for o in options]
 
@@ -155,7 +174,7 @@ class ConcNode(Node):
                 if is_ended(cs):
                     continue
                 pm = self.port_maps[i]
-                values = tuple([slots[ref] if own else view.get(ref)  # type: ignore[misc]
+                values = tuple([slots[ref] if own else view.get(ref)
                                 for _, own, ref in pm])
                 key = (i, cs, values, ctx.timed)
                 moves = cache.get(key) if cacheable else None
@@ -205,9 +224,9 @@ class ConcNode(Node):
             for p, v in eff:
                 own, ref = where[p]
                 if own:
-                    own_changes.append((ref, v))  # type: ignore[arg-type]
+                    own_changes.append((ref, v))
                 else:
-                    up.append((ref, v))  # type: ignore[arg-type]
+                    up.append((ref, v))
             label = TAU if self.hide and lab != TAU else lab
             moves.append((label, ns, tuple(own_changes), tuple(up), urg))
         return moves
@@ -222,12 +241,12 @@ class ConcNode(Node):
         options: list[tuple[State, ...]] = [()]
         for c in st[1]:
             nexts = refresh(c, ctx)
-            options = [o + (n,) for o in options for n in nexts]
+            options = [(*o, n) for o in options for n in nexts]
         if len(options) == 1 and options[0] == st[1]:
             return [st]
         return [self._settle(o, st[2], were, ctx) for o in options]
 
-    def collect_refs(self, st: State, out: dict[object, int]) -> None:
+    def collect_refs(self, st: State, out: dict[Any, int]) -> None:
         from .sharing import collect
 
         for c in st[1]:
@@ -240,7 +259,7 @@ class ConcNode(Node):
         options: list[tuple[State, ...]] = [()]
         for c in comps:
             nexts = [c] if is_ended(c) else c[0].tick(c, ctx)
-            options = [o + (n,) for o in options for n in nexts]
+            options = [(*o, n) for o in options for n in nexts]
         return [self._settle(o, slots, were, ctx) for o in options]
 
     def kill(self, st: State, ctx: Ctx) -> Binds:

@@ -163,7 +163,7 @@ def explore(
                     ls[j] = None
                     add(s, f"{ports[j]}!{format_value(v)}", (ts, tuple(ls)))
             continue
-        if check_live and ts[0].live(ts) > max_live:  # type: ignore[operator]
+        if check_live and max_live is not None and ts[0].live(ts) > max_live:
             complete = False
             reason = f"the live-instance bound ({max_live} instances) was reached"
             frontier.add(s)

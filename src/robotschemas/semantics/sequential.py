@@ -11,6 +11,7 @@ context, so a recursion such as ``X = A ; X`` has finitely many states.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from typing import Any
 
 from ..errors import RSRuntimeError
 from ..expressions import Value, evaluate
@@ -112,7 +113,7 @@ class SeqNode(Node):
             return [st]
         return [w for ns in nexts for w in self._wrap(st, ns, ctx)]
 
-    def collect_refs(self, st: State, out: dict[object, int]) -> None:
+    def collect_refs(self, st: State, out: dict[Any, int]) -> None:
         from .sharing import collect
 
         collect(st[2], out)

@@ -20,7 +20,9 @@ subterms whose ports are ports of every component they occur in.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from typing import Any
 
 from ..expressions import Value
 from .concurrent import ConcNode
@@ -28,7 +30,8 @@ from .core import ABORT, Binds, Ctx, Node, State, Step, View, ended, is_ended, m
 
 __all__ = ["ScopeNode", "SharedRef", "refresh"]
 
-Entry = tuple[object, int, State, int]  # key, creator component, SI state, live refs
+Key = tuple[int, tuple[Value | None, ...]]  # shared term id, values of its free names
+Entry = tuple[Key, int, State, int]  # key, creator component, SI state, live refs
 MAX_ROUNDS = 50
 
 
@@ -39,7 +42,7 @@ def refresh(st: State, ctx: Ctx) -> list[State]:
     return st[0].refresh(st, ctx)  # type: ignore[no-any-return]
 
 
-def collect(st: State, out: dict[object, int]) -> None:
+def collect(st: State, out: dict[Key, int]) -> None:
     """Count the live references to shared SIs inside ``st``."""
     if is_ended(st) or not getattr(st[0], "has_refs", False):
         return
@@ -62,7 +65,7 @@ class SharedRef(Node):
         self.ins = ins
         self.outs = outs
 
-    def key(self, env: Mapping[str, Value]) -> object:
+    def key(self, env: Mapping[str, Value]) -> Key:
         return (self.key_id, tuple(env.get(v) for v in self.fv))
 
     def _map(self, binds: Binds) -> Binds:
@@ -70,7 +73,7 @@ class SharedRef(Node):
         return tuple(sorted((mine, d[theirs]) for theirs, mine in self.result_map
                             if theirs in d and mine in self.needed))
 
-    def _table(self, ctx: Ctx) -> dict[object, Entry]:
+    def _table(self, ctx: Ctx) -> dict[Key, Entry]:
         for scope, table in reversed(ctx.shared):
             if scope == self.scope:
                 return table  # type: ignore[no-any-return]
@@ -85,7 +88,7 @@ class SharedRef(Node):
             return [ended(entry[2][1], self._map(entry[2][2]))]
         return [st]
 
-    def collect_refs(self, st: State, out: dict[object, int]) -> None:
+    def collect_refs(self, st: State, out: dict[Key, int]) -> None:
         out[st[1]] = out.get(st[1], 0) + 1
 
     def kill(self, st: State, ctx: Ctx) -> Binds:
@@ -107,15 +110,15 @@ class ScopeNode(ConcNode):
 
     State: ``(self, component_states, owned_slots, entries)``; ``entries`` is sorted by
     key.  ``inner[key_id]`` is the node of shared term ``key_id`` and ``fv[key_id]`` its
-    free names; ``home`` maps a key id to the component whose port map it uses.
+    free names; a shared SI uses the port map of the component that created it.
     """
 
     has_refs = True
 
-    def __init__(self, *args: object, scope: int, inner: Mapping[int, Node],
+    def __init__(self, *args: Any, scope: int, inner: Mapping[int, Node],
                  fvs: Mapping[int, tuple[str, ...]], base_env: Mapping[str, Value],
-                 **kw: object) -> None:
-        super().__init__(*args, **kw)  # type: ignore[arg-type]
+                 **kw: Any) -> None:
+        super().__init__(*args, **kw)
         self.scope = scope
         self.inner = dict(inner)
         self.fvs = dict(fvs)
@@ -125,7 +128,7 @@ class ScopeNode(ConcNode):
 
     # ------------------------------------------------------------ normalising
     def _normalise(self, comps: tuple[State, ...], slots: tuple[Value | None, ...],
-                   entries: dict[object, Entry], were: frozenset[int],
+                   entries: dict[Key, Entry], were: frozenset[int],
                    ctx: Ctx) -> list[State]:
         todo = [(comps, dict(entries))]
         done: list[State] = []
@@ -135,35 +138,36 @@ class ScopeNode(ConcNode):
             rounds += 1
             if rounds > MAX_ROUNDS * 10:
                 raise RuntimeError("Definition 7 normalisation does not settle")
-            where: dict[object, set[int]] = {}
-            counts: dict[object, int] = {}
+            where: dict[Key, set[int]] = {}
+            counts: dict[Key, int] = {}
             mine = self.key_ids
             for i, c in enumerate(comps):
-                found: dict[object, int] = {}
+                found: dict[Key, int] = {}
                 collect(c, found)
                 for key, n in found.items():
-                    if key[0] in mine:  # type: ignore[index]
+                    if key[0] in mine:
                         where.setdefault(key, set()).add(i)
                         counts[key] = counts.get(key, 0) + n
-            for key, e in table.items():  # references held by shared SIs themselves
+            for e in table.values():  # references held by shared SIs themselves
                 found = {}
                 collect(e[2], found)
                 for k2, n in found.items():
-                    if k2[0] in mine:  # type: ignore[index]
+                    if k2[0] in mine:
                         where.setdefault(k2, set()).add(e[1])
                         counts[k2] = counts.get(k2, 0) + n
             # 1. create the SIs that new references ask for
             created = False
             for key, members in sorted(where.items(), key=lambda kv: repr(kv[0])):
-                e = table.get(key)
-                if e is None or (is_ended(e[2]) and e[3] < 0 and members == {e[1]}):
-                    key_id, values = key  # type: ignore[misc]
+                found_entry = table.get(key)
+                if found_entry is None or (is_ended(found_entry[2]) and found_entry[3] < 0
+                                           and members == {found_entry[1]}):
+                    key_id, values = key
                     env = dict(self.base_env)
                     env.update((n, v) for n, v in zip(self.fvs[key_id], values, strict=True)
                                if v is not None)
                     creator = min(members)
-                    firsts = self._with_table(table, ctx, lambda k=key_id, env=env:
-                                              self.inner[k].start(env, ctx))
+                    with self._pushed(table, ctx):
+                        firsts = self.inner[key_id].start(env, ctx)
                     for f in firsts[1:]:
                         t2 = dict(table)
                         t2[key] = (key, creator, f, counts.get(key, 0))
@@ -178,14 +182,15 @@ class ScopeNode(ConcNode):
             killed = False
             for key, e in list(table.items()):
                 if not is_ended(e[2]) and counts.get(key, 0) < e[3]:
-                    binds = self._with_table(table, ctx, lambda: e[2][0].kill(e[2], ctx))
+                    with self._pushed(table, ctx):
+                        binds = e[2][0].kill(e[2], ctx)
                     table[key] = (key, e[1], ended(ABORT, binds), 0)
                     killed = True
             # 3. resolve references to ended SIs (in components and in shared SIs)
             resolved = False
             if any(is_ended(e[2]) and counts.get(k, 0) > 0 for k, e in table.items()):
-                options = self._with_table(table, ctx, lambda: self._refresh_all(comps, table,
-                                                                                 ctx))
+                with self._pushed(table, ctx):
+                    options = self._refresh_all(comps, table, ctx)
                 if len(options) > 1 or options[0] != (comps, table):
                     for opt in options[1:]:
                         todo.append(opt)
@@ -201,15 +206,15 @@ class ScopeNode(ConcNode):
             done.append(self._settle_scope(comps, slots, final, were, ctx))
         return done
 
-    def _refresh_all(self, comps: tuple[State, ...], table: dict[object, Entry], ctx: Ctx
-                     ) -> list[tuple[tuple[State, ...], dict[object, Entry]]]:
+    def _refresh_all(self, comps: tuple[State, ...], table: dict[Key, Entry], ctx: Ctx
+                     ) -> list[tuple[tuple[State, ...], dict[Key, Entry]]]:
         for k, e in table.items():
             if is_ended(e[2]):
                 table[k] = (k, e[1], e[2], 0)  # visible to refresh
         options: list[tuple[State, ...]] = [()]
         for c in comps:
             nexts = refresh(c, ctx)
-            options = [o + (n,) for o in options for n in nexts]
+            options = [(*o, n) for o in options for n in nexts]
         results = []
         for o in options:
             t2 = dict(table)
@@ -220,15 +225,17 @@ class ScopeNode(ConcNode):
             results.append((o, t2))
         return results
 
-    def _with_table(self, table: dict[object, Entry], ctx: Ctx, fn):  # type: ignore[no-untyped-def]
+    @contextmanager
+    def _pushed(self, table: dict[Key, Entry], ctx: Ctx) -> Iterator[None]:
+        """Make ``table`` the one this scope's references see, for the block."""
         ctx.shared.append((self.scope, table))
         try:
-            return fn()
+            yield
         finally:
             ctx.shared.pop()
 
     def _settle_scope(self, comps: tuple[State, ...], slots: tuple[Value | None, ...],
-                      table: dict[object, Entry], were: frozenset[int], ctx: Ctx) -> State:
+                      table: dict[Key, Entry], were: frozenset[int], ctx: Ctx) -> State:
         entries = tuple(sorted(table.values(), key=lambda e: repr(e[0])))
         ctx.shared.append((self.scope, table))
         try:
@@ -238,10 +245,10 @@ class ScopeNode(ConcNode):
         if is_ended(st):
             # the scope ends: every shared SI still running is killed with it
             binds: Binds = st[2]
-            for e in entries:
-                if not is_ended(e[2]):
-                    binds = merge_binds(binds, self._with_table(
-                        table, ctx, lambda e=e: e[2][0].kill(e[2], ctx)))  # type: ignore[misc]
+            with self._pushed(table, ctx):
+                for e in entries:
+                    if not is_ended(e[2]):
+                        binds = merge_binds(binds, e[2][0].kill(e[2], ctx))
             return ended(st[1], project(binds, self.needed))
         return (self, st[1], st[2], entries)
 
@@ -250,14 +257,14 @@ class ScopeNode(ConcNode):
         options: list[tuple[State, ...]] = [()]
         for c in self.comps:
             firsts = c.start(env, ctx)
-            options = [o + (f,) for o in options for f in firsts]
+            options = [(*o, f) for o in options for f in firsts]
         empty: tuple[Value | None, ...] = (None,) * self.num_slots
         out: list[State] = []
         for o in options:
             out.extend(self._normalise(o, empty, {}, frozenset(), ctx))
         return out
 
-    def _table_of(self, st: State) -> dict[object, Entry]:
+    def _table_of(self, st: State) -> dict[Key, Entry]:
         return {e[0]: e for e in st[3]}
 
     def steps(self, st: State, view: View, ctx: Ctx) -> list[Step]:
@@ -277,10 +284,10 @@ class ScopeNode(ConcNode):
                 out.append((lab, w, up, urg))
         return out
 
-    def _entry_steps(self, st: State, view: View, table: dict[object, Entry], ctx: Ctx
+    def _entry_steps(self, st: State, view: View, table: dict[Key, Entry], ctx: Ctx
                      ) -> list[tuple[str, tuple[State, ...], tuple[Value | None, ...],
                                      tuple[tuple[str, Value | None], ...], int,
-                                     dict[object, Entry]]]:
+                                     dict[Key, Entry]]]:
         out = []
         _, comps, slots, entries = st
         for e in entries:
@@ -294,7 +301,7 @@ class ScopeNode(ConcNode):
                 if p not in where:
                     continue
                 own, ref = where[p]
-                v = slots[ref] if own else view.get(ref)  # type: ignore[arg-type,index]
+                v = slots[ref] if own else view.get(ref)
                 if v is not None:
                     cview[p] = v
             for lab, ns, eff, urg in si[0].steps(si, cview, ctx):
@@ -303,9 +310,9 @@ class ScopeNode(ConcNode):
                 for p, v in eff:
                     own, ref = where[p]
                     if own:
-                        ls[ref] = v  # type: ignore[index]
+                        ls[ref] = v
                     else:
-                        up.append((ref, v))  # type: ignore[arg-type]
+                        up.append((ref, v))
                 label = "tau" if self.hide and lab != "tau" else lab
                 t2 = dict(table)
                 t2[e[0]] = (e[0], e[1], ns, e[3])
@@ -317,10 +324,10 @@ class ScopeNode(ConcNode):
         were = frozenset(i for i, c in enumerate(st[1]) if is_ended(c))
         ctx.shared.append((self.scope, table))
         try:
-            options: list[tuple[tuple[State, ...], dict[object, Entry]]] = [((), table)]
+            options: list[tuple[tuple[State, ...], dict[Key, Entry]]] = [((), table)]
             for c in st[1]:
                 nexts = [c] if is_ended(c) else c[0].tick(c, ctx)
-                options = [(o + (n,), t) for o, t in options for n in nexts]
+                options = [((*o, n), t) for o, t in options for n in nexts]
             for e in st[3]:
                 if is_ended(e[2]):
                     continue
@@ -345,7 +352,7 @@ class ScopeNode(ConcNode):
         options: list[tuple[State, ...]] = [()]
         for c in st[1]:
             nexts = refresh(c, ctx)
-            options = [o + (n,) for o in options for n in nexts]
+            options = [(*o, n) for o in options for n in nexts]
         for k, e in list(table.items()):
             if not is_ended(e[2]):
                 table[k] = (k, e[1], refresh(e[2], ctx)[0], e[3])
@@ -357,7 +364,7 @@ class ScopeNode(ConcNode):
             out.extend(self._normalise(o, st[2], table, were, ctx))
         return out
 
-    def collect_refs(self, st: State, out: dict[object, int]) -> None:
+    def collect_refs(self, st: State, out: dict[Key, int]) -> None:
         for c in st[1]:  # references of outer scopes that sit inside this one
             collect(c, out)
         for e in st[3]:
@@ -365,11 +372,11 @@ class ScopeNode(ConcNode):
 
     def kill(self, st: State, ctx: Ctx) -> Binds:
         table = self._table_of(st)
-        binds = self._with_table(table, ctx, lambda: self._binds(st[1], ctx))
-        for e in st[3]:
-            if not is_ended(e[2]):
-                binds = merge_binds(binds, self._with_table(
-                    table, ctx, lambda e=e: e[2][0].kill(e[2], ctx)))  # type: ignore[misc]
+        with self._pushed(table, ctx):
+            binds = self._binds(st[1], ctx)
+            for e in st[3]:
+                if not is_ended(e[2]):
+                    binds = merge_binds(binds, e[2][0].kill(e[2], ctx))
         return project(binds, self.needed)
 
     def live(self, st: State) -> int:
