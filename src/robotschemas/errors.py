@@ -113,10 +113,10 @@ def render_diagnostic(diag: Diagnostic, source: str | None) -> str:
     head = f"{span.file}:{span.line}:{span.col}: {diag.severity}: {diag.message}"
     if source is None or span.line <= 0:
         return head
-    lines = source.splitlines()
+    lines = source.split("\n")  # as the lexer counts lines: "\f", "\u2028"... end none
     if span.line > len(lines):
         return head
-    text = lines[span.line - 1].expandtabs(4)
+    text = lines[span.line - 1].removesuffix("\r").expandtabs(4)
     col = max(span.col, 1)
     width = 1
     if span.end_line == span.line and span.end_col > span.col:

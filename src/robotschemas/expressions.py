@@ -58,8 +58,8 @@ FUNCTIONS: dict[str, tuple[int, int | None, Callable[..., Value]]] = {
     "log": (1, 2, _log),
     "sqrt": (1, 1, math.sqrt),
     "abs": (1, 1, abs),
-    "min": (1, None, min),
-    "max": (1, None, max),
+    "min": (1, None, lambda *args: min(args)),  # min(4) is 4, not "4 is not iterable"
+    "max": (1, None, lambda *args: max(args)),
     "floor": (1, 1, math.floor),
     "ceil": (1, 1, math.ceil),
 }
@@ -172,6 +172,8 @@ def _binop(e: A.BinOp, env: Mapping[str, Value]) -> Value:
             if isinstance(x, int) and isinstance(y, int) and y >= 0:
                 if y > 10_000:
                     raise RSRuntimeError("exponent too large", e.span)
+                if abs(x) > 1 and (abs(x).bit_length() - 1) * y > _MAX_BITS:
+                    raise RSRuntimeError("number too large", e.span)
                 return int(x**y)
             if x == 0 and y < 0:
                 raise RSRuntimeError("division by zero (0 to a negative power)", e.span)
@@ -183,6 +185,10 @@ def _binop(e: A.BinOp, env: Mapping[str, Value]) -> Value:
         raise RSRuntimeError("number too large", e.span) from None
     raise RSRuntimeError(f"unknown operator '{op}'", e.span)
 
+
+#: the largest integer a power may build (in bits): ``(10^6)^10000`` is refused at once
+#: rather than computed for minutes
+_MAX_BITS = 100_000
 
 _ORDER: dict[str, Callable[[Any, Any], bool]] = {
     "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,

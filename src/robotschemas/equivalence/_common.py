@@ -92,13 +92,45 @@ def status_atom(status: int, ignore_status: bool) -> str:
 
 def canonical(blocks: npt.ArrayLike) -> IntArray:
     """Renumber a partition so block ids follow the order of their smallest member."""
-    arr = np.asarray(blocks)
+    arr = np.asarray(blocks).reshape(-1)
     if arr.size == 0:
         return np.zeros(0, dtype=np.int64)
-    _, first, inverse = np.unique(arr, return_index=True, return_inverse=True)
+    order = np.argsort(arr, kind="stable")
+    ordered = arr[order]
+    new = np.r_[True, ordered[1:] != ordered[:-1]]
+    group = np.cumsum(new) - 1
+    first = order[new]  # smallest member of each group (the sort is stable)
     rank = np.empty(first.shape[0], dtype=np.int64)
     rank[np.argsort(first, kind="stable")] = np.arange(first.shape[0], dtype=np.int64)
-    return rank[inverse.reshape(-1)]
+    out = np.empty(arr.shape[0], dtype=np.int64)
+    out[order] = rank[group]
+    return out
+
+
+def unique(values: IntArray) -> IntArray:
+    """Sorted distinct values (by sorting; faster than ``np.unique`` on big inputs)."""
+    ordered = np.sort(values)
+    if ordered.size == 0:
+        return ordered
+    return ordered[np.r_[True, ordered[1:] != ordered[:-1]]]
+
+
+def members(values: IntArray, n: int) -> IntArray:
+    """Sorted distinct values of ``values``, all in ``range(n)``, by marking."""
+    mark = np.zeros(n, dtype=np.bool_)
+    mark[values] = True
+    return np.flatnonzero(mark)
+
+
+def unique_triples(s: IntArray, a: IntArray, t: IntArray, n: int, labels: int) -> IntArray:
+    """Distinct rows ``(s, a, t)`` (states below ``n``, labels below ``labels``)."""
+    if s.size == 0:
+        return np.zeros((0, 3), dtype=np.int64)
+    labels = max(1, labels)
+    if n * n * labels < 2**62:
+        key = unique((s * labels + a) * n + t)
+        return np.stack([key // (labels * n), (key // n) % labels, key % n], axis=1)
+    return np.unique(np.stack([s, a, t], axis=1), axis=0)
 
 
 def tau_id(lts: LTS) -> int:
@@ -147,7 +179,7 @@ def reachable(lts: LTS) -> BoolArray:
     frontier = np.array([lts.initial], dtype=np.int64)
     while frontier.size:
         pos, _ = gather_ranges(offsets[frontier], offsets[frontier + 1] - offsets[frontier])
-        nxt = np.unique(dst[pos])
+        nxt = members(dst[pos], n)
         nxt = nxt[~seen[nxt]]
         seen[nxt] = True
         frontier = nxt

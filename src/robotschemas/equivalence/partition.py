@@ -147,9 +147,12 @@ def paige_tarjan(lts: LTS, *, ignore_status: bool = False) -> IntArray:
         blocks.split()
     # count cells: one per (source, label, compound block of target)
     key = lts.src * max(1, len(lts.labels)) + lts.lab
-    _, cell_of, counts = np.unique(key, return_inverse=True, return_counts=True)
-    tcell: list[int] = cell_of.reshape(-1).tolist()
-    cnt: list[int] = counts.tolist()
+    order = np.argsort(key, kind="stable")
+    ordered = key[order]
+    cell_of = np.empty(key.shape[0], dtype=np.int64)
+    cell_of[order] = np.cumsum(np.r_[True, ordered[1:] != ordered[:-1]]) - 1
+    tcell: list[int] = cell_of.tolist()
+    cnt: list[int] = np.bincount(cell_of).tolist() if key.size else []
     # incoming transitions per state
     in_order = np.argsort(lts.dst, kind="stable")
     in_off = np.zeros(n + 1, dtype=np.int64)

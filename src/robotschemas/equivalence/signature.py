@@ -38,7 +38,9 @@ from robotschemas.equivalence._common import (
     check_lts,
     csr,
     gather_ranges,
+    members,
     status_classes,
+    unique,
 )
 from robotschemas.semantics.lts import LTS
 
@@ -51,9 +53,9 @@ _GOLD = np.uint64(0x9E3779B97F4A7C15)
 
 
 def mix64(values: IntArray, seed: int) -> U64:
-    """A splitmix64-style mixing of integers (vectorised, wrapping arithmetic)."""
+    """The splitmix64 finaliser of ``values + seed + golden`` (vectorised, wrapping)."""
     z = values.astype(np.uint64) + np.uint64(seed & 0xFFFFFFFFFFFFFFFF)
-    z *= _GOLD
+    z += _GOLD
     z ^= z >> np.uint64(30)
     z *= _M1
     z ^= z >> np.uint64(27)
@@ -68,7 +70,7 @@ def sorted_pairs(seg: IntArray, key: IntArray, key_bound: int) -> tuple[IntArray
         return seg, key
     top = int(seg.max()) + 1
     if top * key_bound < 2**62:
-        comp = np.unique(seg * key_bound + key)
+        comp = unique(seg * key_bound + key)
         return comp // key_bound, comp % key_bound
     order = np.lexsort((key, seg))
     seg, key = seg[order], key[order]
@@ -87,9 +89,7 @@ def set_hash(seg: IntArray, key: IntArray, count: int, seed: int) -> U64:
     return out
 
 
-def same_sets(
-    blk: IntArray, seg: IntArray, key: IntArray, n: int
-) -> bool:
+def same_sets(blk: IntArray, seg: IntArray, key: IntArray, n: int) -> bool:
     """Whether every state's sorted key list equals that of its block's first state.
 
     ``(seg, key)`` must be the distinct pairs of all states, sorted.
@@ -97,9 +97,8 @@ def same_sets(
     length = np.bincount(seg, minlength=n).astype(np.int64)
     start = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(length, out=start[1:])
-    _, rep_idx = np.unique(blk, return_index=True)
-    rep = np.empty(int(blk.max()) + 1, dtype=np.int64)
-    rep[blk[rep_idx]] = rep_idx
+    rep = np.full(int(blk.max()) + 1, n, dtype=np.int64)
+    np.minimum.at(rep, blk, np.arange(n, dtype=np.int64))
     rep_of = rep[blk]
     if not np.array_equal(length, length[rep_of]):
         return False
@@ -215,5 +214,5 @@ def _refine(
         moved = dirty[perm][moved_mask]
         blk[moved] = state_new[moved_mask]
         pos, _ = gather_ranges(r_off[moved], r_off[moved + 1] - r_off[moved])
-        dirty = np.unique(r_src[pos])
+        dirty = members(r_src[pos], n)
     return blk

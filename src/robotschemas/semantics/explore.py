@@ -20,6 +20,7 @@ Examples
 
 from __future__ import annotations
 
+import sys
 import time
 from collections import deque
 from collections.abc import Callable
@@ -41,6 +42,7 @@ from .sequential import ZeroTimeLoop
 __all__ = ["Exploration", "explore", "explore_definition", "explore_term", "resolve_target"]
 
 RootState = tuple[State, tuple[Value | None, ...]]
+DEEP = "a state is nested too deeply to expand (an unbounded recursion)"
 
 
 class _Creating:
@@ -147,35 +149,46 @@ def explore(
         dst.append(t)
 
     count = 0
-    while queue:
-        s = queue.popleft()
-        ts, slots = states[s]
-        if ts[0] is CREATING:
-            for f in ts[1]:
-                add(s, TAU, (f, slots))
-            continue
-        if ts[0] is ENDED:
-            # an ended process takes no step, but what it wrote can still be read
-            for j in range(nin, len(ports)):
-                v = slots[j]
-                if v is not None:
-                    ls = list(slots)
-                    ls[j] = None
-                    add(s, f"{ports[j]}!{format_value(v)}", (ts, tuple(ls)))
-            continue
-        if check_live and max_live is not None and ts[0].live(ts) > max_live:
-            complete = False
-            reason = f"the live-instance bound ({max_live} instances) was reached"
-            frontier.add(s)
-            continue
-        view = {p: v for p, v in zip(ports, slots, strict=True) if v is not None}
-        if uses_exists:
-            alive: set[str] = set()
-            ts[0].alive_schemas(ts, alive)
-            ctx.alive = [frozenset(alive)]
-        try:
-            steps = ts[0].steps(ts, view, ctx)
-            urgency = max((st[3] for st in steps), default=LAZY)
+
+    def bfs() -> None:
+        nonlocal complete, reason, count
+        while queue:
+            s = queue.popleft()
+            ts, slots = states[s]
+            if ts[0] is CREATING:
+                for f in ts[1]:
+                    add(s, TAU, (f, slots))
+                continue
+            if ts[0] is ENDED:
+                # an ended process takes no step, but what it wrote can still be read
+                for j in range(nin, len(ports)):
+                    v = slots[j]
+                    if v is not None:
+                        ls = list(slots)
+                        ls[j] = None
+                        add(s, f"{ports[j]}!{format_value(v)}", (ts, tuple(ls)))
+                continue
+            if check_live and max_live is not None and ts[0].live(ts) > max_live:
+                complete = False
+                reason = f"the live-instance bound ({max_live} instances) was reached"
+                frontier.add(s)
+                continue
+            view = {p: v for p, v in zip(ports, slots, strict=True) if v is not None}
+            if uses_exists:
+                alive: set[str] = set()
+                ts[0].alive_schemas(ts, alive)
+                ctx.alive = [frozenset(alive)]
+            try:
+                steps = ts[0].steps(ts, view, ctx)
+                urgency = max((st[3] for st in steps), default=LAZY)
+                ticks = ts[0].tick(ts, ctx) if timed and urgency == LAZY else []
+            except ZeroTimeLoop as e:
+                raise RSRuntimeError(e.message) from None
+            except RecursionError:
+                complete = False
+                reason = "a state is nested too deeply to expand (an unbounded recursion)"
+                frontier.add(s)
+                continue
             for label, ns, eff, _ in steps:
                 if eff:
                     ls = list(slots)
@@ -196,14 +209,23 @@ def explore(
                     ls = list(slots)
                     ls[j] = None
                     add(s, f"{ports[j]}!{format_value(v)}", (ts, tuple(ls)))
-            if timed and urgency == LAZY:
-                for ns in ts[0].tick(ts, ctx):
-                    add(s, TICK, (ns, slots))
-        except ZeroTimeLoop as e:
-            raise RSRuntimeError(e.message) from None
-        count += 1
-        if progress is not None and count % 5000 == 0:
-            progress(len(states), len(src), len(queue))
+            for ns in ticks:
+                add(s, TICK, (ns, slots))
+            count += 1
+            if progress is not None and count % 5000 == 0:
+                progress(len(states), len(src), len(queue))
+    old_limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old_limit, 6_000))  # deep states: `::` nests networks
+    try:
+        while True:
+            try:
+                bfs()
+                break
+            except RecursionError:  # hashing a very deeply nested state
+                complete = False
+                reason = DEEP
+    finally:
+        sys.setrecursionlimit(old_limit)
     frontier.update(queue)
     names = tuple(sorted(labels, key=labels.__getitem__))
     lts = LTS(

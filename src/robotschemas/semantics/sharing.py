@@ -84,7 +84,7 @@ class SharedRef(Node):
 
     def refresh(self, st: State, ctx: Ctx) -> list[State]:
         entry = self._table(ctx).get(st[1])
-        if entry is not None and is_ended(entry[2]) and entry[3] >= 0:
+        if entry is not None and is_ended(entry[2]):
             return [ended(entry[2][1], self._map(entry[2][2]))]
         return [st]
 
@@ -189,6 +189,8 @@ class ScopeNode(ConcNode):
             # 3. resolve references to ended SIs (in components and in shared SIs)
             resolved = False
             if any(is_ended(e[2]) and counts.get(k, 0) > 0 for k, e in table.items()):
+                # references still there after the last resolution are new activations
+                # unless the creation rule above restarted them
                 with self._pushed(table, ctx):
                     options = self._refresh_all(comps, table, ctx)
                 if len(options) > 1 or options[0] != (comps, table):
@@ -208,9 +210,8 @@ class ScopeNode(ConcNode):
 
     def _refresh_all(self, comps: tuple[State, ...], table: dict[Key, Entry], ctx: Ctx
                      ) -> list[tuple[tuple[State, ...], dict[Key, Entry]]]:
-        for k, e in table.items():
-            if is_ended(e[2]):
-                table[k] = (k, e[1], e[2], 0)  # visible to refresh
+        """Resolve every reference to an ended SI.  Afterwards each ended entry is
+        marked settled (-1): a reference to it that appears later is a new activation."""
         options: list[tuple[State, ...]] = [()]
         for c in comps:
             nexts = refresh(c, ctx)
@@ -219,9 +220,10 @@ class ScopeNode(ConcNode):
         for o in options:
             t2 = dict(table)
             for k, e in table.items():
-                if not is_ended(e[2]):
-                    nx = refresh(e[2], ctx)
-                    t2[k] = (k, e[1], nx[0], e[3])
+                if is_ended(e[2]):
+                    t2[k] = (k, e[1], e[2], -1)
+                else:
+                    t2[k] = (k, e[1], refresh(e[2], ctx)[0], e[3])
             results.append((o, t2))
         return results
 

@@ -58,7 +58,22 @@ def bound_names(t: A.Term, model: Model | None = None) -> set[str]:
 
 
 def check_program(program: A.Program) -> CheckResult:
-    """Every static check of SPEC section 2 and issue 2, in file order."""
+    """Every static check of SPEC section 2 and issue 2, in file order.
+
+    Never raises for a parsed program: a program nested so deeply that the checks would
+    exhaust Python's stack gets one diagnostic saying so.
+    """
+    try:
+        return _check(program)
+    except RecursionError:
+        where = program.statements[0].span if program.statements else None
+        diag = Diagnostic("error", "the program is nested too deeply to check")
+        if where is not None:
+            diag = Diagnostic("error", diag.message, where)
+        return CheckResult(Model(program), [diag])
+
+
+def _check(program: A.Program) -> CheckResult:
     model, diags = build_model(program)
     checker = _Checker(model, diags)
     for stmt in program.statements:

@@ -136,9 +136,20 @@ def _describe(tok: Token) -> str:
     return f"'{tok}'"
 
 
+def _acceptable(err: UnexpectedToken) -> set[str]:
+    """The terminals the parser would really accept at the error (LALR's state tables
+    merge lookaheads, so ``err.expected`` can list tokens that lead to an error too)."""
+    try:
+        accepted: set[str] = err.interactive_parser.accepts()  # type: ignore[no-untyped-call]
+        return accepted or set(err.expected)
+    except Exception:  # the cursor is lark's; never let its failure hide the real error
+        return set(err.expected)
+
+
 def _convert_error(err: UnexpectedInput, file: str, text: str) -> RSSyntaxError:
     if isinstance(err, UnexpectedToken):
         tok = err.token
+        err.expected = _acceptable(err)
         if tok.type == "$END" or tok.line is None:
             lines = _lines(text) or [""]
             span = Span(file, len(lines), len(lines[-1]) + 1, len(lines), len(lines[-1]) + 2)

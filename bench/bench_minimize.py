@@ -1,0 +1,287 @@
+"""Benchmark of strong (and branching) minimisation against the bispy peer.
+
+Inputs (seeded, see ``bench/_lts_gen.py``), at 10^4, 10^5 and 10^6 states:
+
+* ``random``: 3 transitions per state over ``a, b, c, tau`` with random targets,
+  restricted to the part reachable from state 0 (actual sizes are printed);
+* ``blown-up``: a random LTS of n/10 states with every state copied ten times and
+  every transition sent to a random copy of its target; its number of blocks must
+  equal that of the small LTS, which is checked.
+
+Measured, each run in a fresh worker subprocess: ``minimize(lts)`` with the default
+method (numpy signature refinement) and with ``method="paige-tarjan"`` (our
+O(m log n) implementation), and bispy's Paige–Tarjan (PyPI ``bispy``, installed into
+this venv if missing) on the standard encoding of the LTS as an unlabelled graph: one
+extra node per transition, initial partition separating states by status and
+transition nodes by label; only blocks of original states are counted.  Times are the
+median of ``--repeat`` runs (default 3) up to 10^5 states and one run at 10^6; bispy
+runs ``--repeat`` times at 10^4, once at 10^5 (about 1.5 minutes each) and not above
+``--bispy-max`` states (default 10^5).  Only the algorithm call is timed (not building
+the LTS or bispy's networkx graph).  Memory is the peak RSS of the worker process
+(its ``getrusage(RUSAGE_SELF).ru_maxrss`` at exit: interpreter, numpy, the generated
+LTS and the algorithm) and, in brackets, the growth of that peak during the timed
+call.  Branching minimisation (default method) is timed at 10^4 and 10^5 (no target).
+
+Run: ``python bench/bench_minimize.py`` or ``python -m bench --only minimize``
+(``--sizes 1e4,1e5``, ``--repeat``, ``--bispy-max``, ``--quick``).  Exit code 0 when
+every target and check passes, 1 otherwise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+TARGET_RANDOM_1E6 = 16.0
+TARGET_BLOWN_1E6 = 7.0
+TARGET_SPEEDUP = 20.0
+SEEDS = {"random": 2024, "blown-up": 2025}
+MCRL2 = (
+    ("random", 100_000, 0.39, "282 k transitions"),
+    ("random", 1_000_000, 5.5, "2.8 M transitions"),
+    ("blown-up", 1_000_000, 2.4, ""),
+)
+
+
+def _make(kind: str, n: int) -> tuple[Any, int]:
+    try:
+        from bench._lts_gen import blown_up_lts, random_lts
+    except ImportError:
+        from _lts_gen import blown_up_lts, random_lts  # type: ignore[no-redef]
+    from robotschemas.equivalence import partition
+
+    if kind == "random":
+        return random_lts(n, SEEDS[kind]), -1
+    big, small = blown_up_lts(n, SEEDS[kind])
+    return big, int(partition(small).max()) + 1
+
+
+def _worker(spec: dict[str, Any]) -> dict[str, Any]:
+    """One measured run (executed in a fresh subprocess)."""
+    lts, expected = _make(spec["kind"], spec["n"])
+    tool = spec["tool"]
+    graph = partition0 = None
+    if tool == "bispy":
+        import networkx as nx
+
+        n, m = lts.num_states, lts.num_transitions
+        graph = nx.DiGraph()
+        graph.add_nodes_from(range(n + m))
+        graph.add_edges_from((s, n + i) for i, s in enumerate(lts.src.tolist()))
+        graph.add_edges_from((n + i, t) for i, t in enumerate(lts.dst.tolist()))
+        groups: dict[tuple[str, int], list[int]] = {}
+        for s, st in enumerate(lts.status.tolist()):
+            groups.setdefault(("state", st), []).append(s)
+        for i, a in enumerate(lts.lab.tolist()):
+            groups.setdefault(("label", a), []).append(n + i)
+        partition0 = [tuple(v) for v in groups.values()]
+    from robotschemas.equivalence import minimize
+
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    start = time.perf_counter()
+    if tool == "bispy":
+        from bispy import compute_maximum_bisimulation
+
+        result = compute_maximum_bisimulation(graph, partition0)
+        blocks = sum(1 for b in result if b[0] < lts.num_states)
+    else:
+        eq, method = tool.split(":")
+        small = minimize(lts, eq, method=None if method == "default" else method)
+        blocks = small.num_states
+    seconds = time.perf_counter() - start
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return {
+        "seconds": seconds,
+        "blocks": blocks,
+        "expected": expected,
+        "states": lts.num_states,
+        "transitions": lts.num_transitions,
+        "peak_mb": peak / 1024,
+        "grow_mb": (peak - before) / 1024,
+    }
+
+
+def _run(kind: str, n: int, tool: str, repeat: int, timeout: float) -> dict[str, Any] | None:
+    """Median over ``repeat`` worker subprocesses; None on timeout or failure."""
+    runs = []
+    for _ in range(repeat):
+        spec = json.dumps({"kind": kind, "n": n, "tool": tool})
+        try:
+            done = subprocess.run(
+                [sys.executable, str(Path(__file__).resolve()), "--worker", spec],
+                capture_output=True,
+                text=True,
+                timeout=timeout,
+                check=False,
+            )
+        except subprocess.TimeoutExpired:
+            return None
+        if done.returncode != 0:
+            print(f"  worker failed ({tool}, {kind}, {n}):\n{done.stderr[-2000:]}", flush=True)
+            return None
+        runs.append(json.loads(done.stdout.strip().splitlines()[-1]))
+    out = dict(runs[0])
+    out["seconds"] = statistics.median(r["seconds"] for r in runs)
+    out["peak_mb"] = max(r["peak_mb"] for r in runs)
+    out["grow_mb"] = max(r["grow_mb"] for r in runs)
+    out["runs"] = len(runs)
+    return out
+
+
+def _have_bispy(install: bool) -> bool:
+    if importlib.util.find_spec("bispy") is not None:
+        return True
+    if not install:
+        return False
+    print("installing bispy into this venv (python -m pip install bispy) ...", flush=True)
+    code = subprocess.call(
+        [sys.executable, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", "bispy"]
+    )
+    importlib.invalidate_caches()
+    return code == 0 and importlib.util.find_spec("bispy") is not None
+
+
+def _fmt(r: dict[str, Any] | None) -> str:
+    if r is None:
+        return "-"
+    return f"{r['seconds']:8.3f}s {r['peak_mb']:6.0f}MB(+{r['grow_mb']:.0f})"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="bench_minimize", description=__doc__.split("\n")[0])
+    ap.add_argument("--sizes", default="1e4,1e5,1e6", help="comma-separated state counts")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per figure up to 1e5 states")
+    ap.add_argument("--bispy-max", type=float, default=1e5, help="largest size bispy runs on")
+    ap.add_argument("--bispy-timeout", type=float, default=400.0, help="seconds per bispy run")
+    ap.add_argument("--no-install", action="store_true", help="do not pip install bispy")
+    ap.add_argument("--no-pt", action="store_true", help="skip the Paige-Tarjan runs")
+    ap.add_argument("--quick", action="store_true", help="sizes 1e4 only, one run each")
+    ap.add_argument("--worker", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.worker:
+        print(json.dumps(_worker(json.loads(args.worker))))
+        return 0
+    sizes = [10_000] if args.quick else [int(float(x)) for x in args.sizes.split(",")]
+    repeat = 1 if args.quick else args.repeat
+    bispy = _have_bispy(not args.no_install)
+    if not bispy:
+        print("note: bispy is not available; the peer comparison is skipped", flush=True)
+    print(
+        "strong minimisation, seconds (median) and peak RSS of the worker process "
+        "(+ growth during the call)",
+        flush=True,
+    )
+    head = (
+        f"{'size':>8} {'kind':>9} {'states':>8} {'trans':>8} {'blocks':>7}  "
+        f"{'default (signature)':>22}  {'paige-tarjan':>22}  {'bispy':>22}  "
+        f"{'bispy/ours':>10}"
+    )
+    print(head)
+    rows: list[tuple[int, str, dict[str, Any], dict[str, Any] | None, dict[str, Any] | None]]
+    rows = []
+    checks: list[tuple[str, bool]] = []
+    for n in sizes:
+        reps = repeat if n <= 100_000 else 1
+        for kind in ("random", "blown-up"):
+            ours = _run(kind, n, "strong:default", reps, 3600)
+            if ours is None:
+                print(f"{n:>8} {kind:>9}  default method failed")
+                checks.append((f"default method runs on {kind} {n}", False))
+                continue
+            pt = None if args.no_pt else _run(kind, n, "strong:paige-tarjan", reps, 3600)
+            peer = None
+            if bispy and n <= args.bispy_max:
+                peer = _run(kind, n, "bispy", reps if n <= 10_000 else 1, args.bispy_timeout)
+            ratio = f"{peer['seconds'] / ours['seconds']:9.1f}x" if peer else "skipped"
+            print(
+                f"{n:>8} {kind:>9} {ours['states']:>8} {ours['transitions']:>8} "
+                f"{ours['blocks']:>7}  {_fmt(ours):>22}  {_fmt(pt):>22}  {_fmt(peer):>22}  "
+                f"{ratio:>10}",
+                flush=True,
+            )
+            rows.append((n, kind, ours, pt, peer))
+            if pt is not None:
+                checks.append(
+                    (
+                        f"paige-tarjan finds the same blocks ({kind} {n})",
+                        pt["blocks"] == ours["blocks"],
+                    )
+                )
+            if peer is not None:
+                checks.append(
+                    (f"bispy finds the same blocks ({kind} {n})", peer["blocks"] == ours["blocks"])
+                )
+            if kind == "blown-up":
+                checks.append(
+                    (
+                        f"blown-up {n}: blocks = blocks of the small LTS ({ours['expected']})",
+                        ours["blocks"] == ours["expected"],
+                    )
+                )
+    if bispy and any(n > args.bispy_max for n in sizes):
+        print(
+            f"(bispy skipped above {int(args.bispy_max)} states: about 85 s per run at 1e5, "
+            "its pure-Python Paige-Tarjan would take far too long at 1e6)"
+        )
+    print(
+        "\nmCRL2 ltsconvert -ebisim, reference figures for this machine class "
+        "(given, not measured here):"
+    )
+    for kind, n, secs, note in MCRL2:
+        mine = next((r[2]["seconds"] for r in rows if r[0] == n and r[1] == kind), None)
+        ours_txt = f"ours {mine:.2f} s = {mine / secs:.2f}x mCRL2's time" if mine else ""
+        print(f"  {kind:>9} {n:>8}: {secs:5.2f} s {note:18} {ours_txt}")
+    print("\nbranching minimisation (default method), no target")
+    for n in [s for s in sizes if s <= 100_000]:
+        for kind in ("random", "blown-up"):
+            r = _run(kind, n, "branching:default", repeat, 3600)
+            if r:
+                print(
+                    f"{n:>8} {kind:>9} {r['states']:>8} {r['transitions']:>8} "
+                    f"{r['blocks']:>7}  {_fmt(r):>22}",
+                    flush=True,
+                )
+    targets: list[tuple[str, bool | None]] = []
+    by = {(r[0], r[1]): r for r in rows}
+    if 1_000_000 in sizes:
+        for kind, limit in (("random", TARGET_RANDOM_1E6), ("blown-up", TARGET_BLOWN_1E6)):
+            r = by.get((1_000_000, kind))
+            targets.append(
+                (
+                    f"{kind} 1e6 in at most {limit:g} s"
+                    + (f" (measured {r[2]['seconds']:.2f} s)" if r else ""),
+                    None if r is None else r[2]["seconds"] <= limit,
+                )
+            )
+    for (n, kind), (_, _, ours, _, peer) in sorted(by.items()):
+        if peer is not None:
+            speedup = peer["seconds"] / ours["seconds"]
+            targets.append(
+                (
+                    f"at least {TARGET_SPEEDUP:g}x faster than bispy on {kind} {n} "
+                    f"(measured {speedup:.0f}x)",
+                    speedup >= TARGET_SPEEDUP,
+                )
+            )
+    print("\ntargets and checks")
+    ok = True
+    for text, passed in targets:
+        word = "n/a " if passed is None else ("PASS" if passed else "MISS")
+        ok = ok and bool(passed)
+        print(f"  {word}  {text}")
+    for text, passed in checks:
+        ok = ok and passed
+        print(f"  {'PASS' if passed else 'FAIL'}  {text}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
