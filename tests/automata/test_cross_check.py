@@ -15,8 +15,6 @@ constructions do not model, never applies.  Both timed and untimed modes.
 
 from __future__ import annotations
 
-import re
-
 import pytest
 from hypothesis import assume, given, note, settings
 from hypothesis import strategies as st
@@ -130,10 +128,6 @@ def test_fixed_terms_agree(text: str, timed: bool) -> None:
     agree(text, timed)
 
 
-@pytest.mark.xfail(strict=True, reason="automata.compose.precondition takes its ports from "
-                   "P and the Q automata it built, so when P has no ok end (INF, RAN ; "
-                   "ABORT) Q's ports are lost; the paper's :|| has L = L^P u L^Q (SPEC 3: "
-                   "sequential-style compositions share ports, the port set is the union)")
 @pytest.mark.parametrize("timed", [False, True], ids=["untimed", "timed"])
 @pytest.mark.parametrize("text", ["INF : IN[p]<v>", "(RAN ; ABORT) : IN[p]<v>",
                                   "NULL ; (INF : Relay)"])
@@ -142,11 +136,6 @@ def test_precondition_keeps_the_ports_of_q(text: str, timed: bool) -> None:
     agree(text, timed)
 
 
-@pytest.mark.xfail(strict=True, reason="automata.from_term binds an automaton's declared "
-                   "result names when the instance gives no <...> list (from_automaton(..., "
-                   "results or None)); SPEC 2: `<x, y>` binds the instance's results, so "
-                   "`Relay` alone binds nothing (as on the fly, for abstract schemas in "
-                   "both, and for the static checker, which rejects `Relay : OUT[q, r]`)")
 @pytest.mark.parametrize("timed", [False, True], ids=["untimed", "timed"])
 @pytest.mark.parametrize("text", ["IN[p]<r> : (Relay : OUT[q, r])",
                                   "Timer[0]<n> : ((Timer[0] ; NULL) : OUT[q, n])"])
@@ -248,18 +237,11 @@ def automaton_terms(draw: st.DrawFn, max_leaves: int = 6) -> str:
 def test_generated_terms_agree(text: str, timed: bool) -> None:
     result = check_program(parse_program(f"{PROGRAM}T = {text}\n"))
     assume(result.ok)  # e.g. m used both ways by one sequential composition
-    # a known bug with its own xfail test (test_instance_without_result_names_binds_
-    # nothing): an unnamed Timer binds its declared result n in the explicit
-    # construction; skip the terms where that n could be read
-    assume(not (re.search(r"Timer\[[^\]]*\](?!<)", text) and "<n>" in text))
     note(f"{text} timed={timed}")
     term = parse_term(text)
     pa = term_automaton(term, result.model, timed=timed)
     iface = term_interface(term, result.model)
-    # a known bug with its own xfail tests (test_precondition_keeps_the_ports_of_q here
-    # and in test_pa.py): the explicit `:` loses Q's ports when P cannot end ok.  Such
-    # terms are skipped here so that the property keeps checking everything else.
-    assume((set(pa.inputs), set(pa.outputs)) == (set(iface.ins), set(iface.outs)))
+    assert (set(pa.inputs), set(pa.outputs)) == (set(iface.ins), set(iface.outs))
     try:
         explicit = pa_to_lts(pa, timed=timed, max_states=5_000)
     except RSLimitError:

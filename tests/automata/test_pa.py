@@ -398,9 +398,6 @@ def test_precondition_abort_rule() -> None:
     assert same(g, expected), dump(g)
 
 
-@pytest.mark.xfail(strict=True, reason="precondition takes its ports from P and the Q "
-                   "automata it built; with no ok end of P no Q is built and Q's ports are "
-                   "lost (the paper's :|| has L = L^P u L^Q)")
 def test_precondition_keeps_the_ports_of_q() -> None:
     def make_q(binds: tuple[tuple[str, object], ...]) -> PortAutomaton:
         return inp("a", "v")

@@ -302,11 +302,6 @@ def test_analysis_agrees_with_brute_force(plan: tuple[str, frozenset[str]], time
     except RSRuntimeError:  # a zero-time loop, reported as such (design 4)
         assume(False)
         raise
-    except RuntimeError as e:
-        # a known bug with its own xfail test (test_sharing.py,
-        # test_shared_si_in_a_zero_time_recurrence_is_reported): skip such terms here
-        assume("normalisation does not settle" not in str(e))
-        raise
     assume(r.complete)
     g = r.lts
     note(f"{text} timed={timed} states={g.num_states}")

@@ -250,9 +250,14 @@ def test_automaton_with_a_tick_transition_timed() -> None:
     assert_lts(explore("Blink", True, BLINK).lts, expected)
 
 
-def test_automaton_tick_transitions_do_not_fire_untimed() -> None:
-    # untimed mode drops tick; the automaton's only way out of s0 is a tick transition
-    assert_lts(explore("Blink", False, BLINK).lts, lts(["s0"], []))
+def test_automaton_tick_transitions_are_lazy_steps_untimed() -> None:
+    # design 6: untimed mode drops tick; like DELAY, an automaton's tick transition
+    # becomes a lazy internal step (it may happen after any number of other steps):
+    # s0 -tau-> s1 (the former tick), s1 -tau-> f (writes b), f -b!1-> e
+    expected = lts(["s0", "s1", "f", "e"],
+                   [("s0", "tau", "s1"), ("s1", "tau", "f"), ("f", "b!1", "e")],
+                   ok=["f", "e"])
+    assert_lts(explore("Blink", False, BLINK).lts, expected)
 
 
 def test_unbound_name_is_a_static_error() -> None:

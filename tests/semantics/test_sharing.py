@@ -77,19 +77,12 @@ def test_network_of_a_term_with_itself_is_the_term(a: str, timed: bool) -> None:
 
 
 @BOTH
-@pytest.mark.xfail(strict=True, reason="the shared SI keeps its result bindings although "
-                   "nothing reads them, so it is created in two ways (an extra 'being "
-                   "created' tau step) while K<v> alone is created in one; design 5 says "
-                   "sharing adds no step, so (A, A) and A are strongly bisimilar")
 @pytest.mark.parametrize("a", ["K<v>", "K<v> ; NULL"])
 def test_network_of_a_result_binding_schema_with_itself(a: str, timed: bool) -> None:
     assert same_as_itself_twice(a, timed)
 
 
 @BOTH
-@pytest.mark.xfail(strict=True, reason="a shared recurring term whose left side binds a "
-                   "result: (A, A) has an unbounded state space (more than 3000 states) "
-                   "while A has 27 / 3; design 5: (A, A) and A are strongly bisimilar")
 @pytest.mark.parametrize("a", ["IN[a]<v> :; OUT[b, v]", "IN[a]<v> :: NULL",
                                "IN[a]<v> :; NULL"])
 def test_network_of_a_recurring_binding_term_with_itself(a: str, timed: bool) -> None:
@@ -208,16 +201,25 @@ def test_immediate_sequence_inside_a_scope_is_two_instances(term: str, trace: tu
 
 @BOTH
 def test_second_activation_outside_the_creator_attaches_to_the_ended_si(timed: bool) -> None:
-    # design 5: only the creator's component makes a new SI after the end; the second
-    # IN[a] of component 1 attaches to the SI component 0 created and ends at once with
-    # its outcome, so w is the first value read
-    possible = traces("(IN[a]<u>, IN[a]<v> ; RAN ; IN[a]<w> : OUT[b, w])", timed)
+    # design 5: component 0 creates IN[a]; component 1 activates the same term later
+    # (after RAN), in a component that did not create it, so it attaches to the ended
+    # SI and ends at once with its outcome: w is the value component 0 read
+    possible = traces("(IN[a]<u>, RAN ; IN[a]<w> : OUT[b, w])", timed)
     assert possible("a?0", "b!0")
+    assert possible("a?1", "b!1")
     assert not possible("a?0", "a?1", "b!1")
-    # the same with the roles exchanged: component 0 created it, so it is a new SI
-    possible = traces("(IN[a]<v> ; RAN ; IN[a]<w> : OUT[b, w], IN[a]<u>)", timed)
-    assert possible("a?0", "a?1", "b!1")
-    assert not possible("a?0", "b!0")
+
+
+@BOTH
+def test_simultaneous_activations_co_create(timed: bool) -> None:
+    # design 5: activations in the same step are all "first": both components created
+    # the SI, so component 1's later activation is a new SI whichever order the
+    # components are written in (the network stays commutative)
+    for term in ("(IN[a]<u>, IN[a]<v> ; RAN ; IN[a]<w> : OUT[b, w])",
+                 "(IN[a]<v> ; RAN ; IN[a]<w> : OUT[b, w], IN[a]<u>)"):
+        possible = traces(term, timed)
+        assert possible("a?0", "a?1", "b!1")
+        assert not possible("a?0", "b!0")
 
 
 # ====================================================== attaching after the end
@@ -324,9 +326,6 @@ def test_shared_si_ending_both_contexts_at_one_tick(term: str, status: str) -> N
 
 
 @BOTH
-@pytest.mark.xfail(strict=True, reason="Definition 7 normalisation raises a bare "
-                   "RuntimeError ('does not settle') instead of reporting the zero-time "
-                   "loop as run-time unguarded recursion (design 4) or exploring")
 @pytest.mark.parametrize("term", ["(IN[a], IN[a] :; IN[a])", "IN[a] ## (IN[a] :; IN[a])"])
 def test_shared_si_in_a_zero_time_recurrence_is_reported(term: str, timed: bool) -> None:
     # IN[a] is shared; once it has read a value, component 1 (not its creator) attaches

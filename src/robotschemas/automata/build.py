@@ -153,13 +153,16 @@ def abstract(inputs: Sequence[str], outputs: Sequence[str],
 def from_automaton(decl: A.AutomatonDecl, args: Mapping[str, Value] | None = None,
                    port_map: Mapping[str, str] | None = None,
                    result_names: Sequence[str] | None = None,
-                   domains: Mapping[str, Sequence[Value]] | None = None) -> PortAutomaton:
+                   domains: Mapping[str, Sequence[Value]] | None = None,
+                   timed: bool = True) -> PortAutomaton:
     """Expand an ``automaton`` block into an explicit port automaton.
 
     States are ``(name, args, results)``; ``args`` gives the schema's parameter values,
     ``port_map`` renames its declared ports, ``result_names`` names its results as the
-    instance binds them.  An expression that fails makes its transition go to an abort
-    end (the SI aborts).
+    instance binds them (None: the declared names; an empty sequence: bind nothing, as
+    an instance without ``<...>``).  An expression that fails makes its transition go to
+    an abort end (the SI aborts).  Untimed, ``tick`` transitions become lazy internal
+    steps (they may happen after any number of other steps, like DELAY).
     """
     head = decl.head
     pm = dict(port_map or {})
@@ -169,7 +172,7 @@ def from_automaton(decl: A.AutomatonDecl, args: Mapping[str, Value] | None = Non
     doms = _doms([*ins, *outs], domains)
     dmap = dict(doms)
     declared = head.result_names
-    rnames = tuple(result_names) if result_names else declared
+    rnames = declared if result_names is None else tuple(result_names)
     finals: dict[str, str] = {}
     initial_ref: A.StateRef | None = None
     by_source: dict[str, list[A.AutoTransition]] = {}
@@ -248,8 +251,10 @@ def from_automaton(decl: A.AutomatonDecl, args: Mapping[str, Value] | None = Non
                 except RSRuntimeError:
                     target = crash
                     writes = ()
-                if is_tick:
+                if is_tick and timed:
                     ticks.append((state, target))
+                elif is_tick:
+                    trans.append(Transition(state, target, urgent=False))
                 else:
                     trans.append(Transition(state, target, tuple(chosen), writes))
                 if target != crash and target not in seen:

@@ -358,10 +358,12 @@ def sequential(p: PortAutomaton, q: PortAutomaton, name: str = "") -> PortAutoma
 
 
 def precondition(p: PortAutomaton, make_q: Callable[[Binds], PortAutomaton],
-                 name: str = "") -> PortAutomaton:
+                 name: str = "", ports: tuple[tuple[str, ...], tuple[str, ...]] | None = None
+                 ) -> PortAutomaton:
     """``P :||_p Q``: the parameterization function maps an ok end of P, through its
     bindings, to the Q automaton to start; an abort end of P is an abort end of the
-    whole (Definition 6)."""
+    whole (Definition 6).  The ports are the union of P's and Q's (give Q's as
+    ``ports`` when P might never end ok, so that no variant of Q is built)."""
     variants: dict[Binds, PortAutomaton] = {}
     for e in sorted(p.ok, key=repr):
         b = p.binds(e)
@@ -382,6 +384,12 @@ def precondition(p: PortAutomaton, make_q: Callable[[Binds], PortAutomaton],
     for e in p.abort:
         after(e)
     ins, outs = _ports(p, *variants.values())
+    if ports is None and not variants:  # P never ends ok: learn Q's ports anyway
+        probe = make_q(())
+        ports = (probe.inputs, probe.outputs)
+    if ports is not None:  # Q's declared ports, even if P never ends ok
+        ins = tuple(dict.fromkeys((*ins, *ports[0])))
+        outs = tuple(dict.fromkeys((*outs, *ports[1])))
     parts = [(("Q", b), qa) for b, qa in variants.items()]
     return _chain(p, after, lambda s: ("P", s), parts, ins, outs, set(), extra_abort,
                   extra_bindings, name)

@@ -53,7 +53,7 @@ def _build(t: A.Term, model: Model, env: dict[str, Value], timed: bool) -> PortA
     if isinstance(t, A.Primitive):
         return _primitive(t, model, env, timed)
     if isinstance(t, A.Instance):
-        return _instance(t, model, env)
+        return _instance(t, model, env, timed)
     if isinstance(t, A.Compose):
         if t.op == ";":
             return sequential(_build(t.left, model, env, timed),
@@ -66,7 +66,9 @@ def _build(t: A.Term, model: Model, env: dict[str, Value], timed: bool) -> PortA
                 local.update(binds)
                 return _build(right, model, local, timed)
 
-            return precondition(_build(t.left, model, env, timed), make_q)
+            q_iface = term_interface(right, model)
+            return precondition(_build(t.left, model, env, timed), make_q,
+                                ports=(q_iface.ins, q_iface.outs))
         if t.op == "##":
             return transcondition(_build(t.left, model, env, timed),
                                   _build(t.right, model, env, timed))
@@ -117,7 +119,8 @@ def _primitive(t: A.Primitive, model: Model, env: dict[str, Value], timed: bool
                       "are alive)")
 
 
-def _instance(t: A.Instance, model: Model, env: dict[str, Value]) -> PortAutomaton:
+def _instance(t: A.Instance, model: Model, env: dict[str, Value], timed: bool
+              ) -> PortAutomaton:
     info = model.schemas.get(t.name)
     if info is None:
         raise Unsupported(f"undefined schema '{t.name}'")
@@ -139,8 +142,8 @@ def _instance(t: A.Instance, model: Model, env: dict[str, Value]) -> PortAutomat
     names = tuple(pm.get(p, p) for p in (*info.ins, *info.outs))
     if info.kind == "automaton":
         assert isinstance(info.statement, A.AutomatonDecl)
-        return from_automaton(info.statement, args, pm, results or None,
-                              _domains(model, names))
+        return from_automaton(info.statement, args, pm, results, _domains(model, names),
+                              timed=timed)
     if info.kind == "basic":
         res = [(r, tuple(model.result_domain(spec)))
                for r, spec in zip(results, info.results, strict=False)]

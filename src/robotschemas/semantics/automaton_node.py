@@ -5,7 +5,8 @@ is enabled when its guard holds, every port it reads has a full slot (a literal 
 ``a?3`` also needs that value) and every port it writes has an empty slot; it takes the
 read values, fills the written slots and sets results, all in one urgent internal step
 (Definition 2: a reduced input tuple read, free outputs written).  ``tick`` transitions
-are taken when time passes; a state without one lets time pass unchanged.  Reaching an
+are taken when time passes (untimed: as lazy internal steps); a state without one lets
+time pass unchanged.  Reaching an
 ``ok`` or ``abort`` state ends the SI with its results; an expression that fails ends it
 with abort.
 """
@@ -18,7 +19,7 @@ from dataclasses import dataclass
 from ..errors import RSRuntimeError
 from ..expressions import Value, evaluate, format_value
 from ..syntax import ast as A
-from .core import ABORT, OK, TAU, URGENT, Binds, Ctx, Node, State, Step, View, ended
+from .core import ABORT, LAZY, OK, TAU, URGENT, Binds, Ctx, Node, State, Step, View, ended
 
 __all__ = ["AutomatonNode"]
 
@@ -146,6 +147,10 @@ class AutomatonNode(Node):
         out: list[Step] = []
         for t in self.trans.get(st[1], ()):
             if t.tick:
+                if not ctx.timed:  # untimed: a time step may come after any steps
+                    fired = self._fire(t, st, None, ctx)
+                    if fired is not None:
+                        out.append((TAU, fired[0], (), LAZY))
                 continue
             fired = self._fire(t, st, view, ctx)
             if fired is not None:

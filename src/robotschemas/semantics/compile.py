@@ -85,6 +85,7 @@ class Compiler:
         self._iface: dict[int, Interface] = {}
         self._scopes: list[tuple[int, dict[A.Term, int]]] = []
         self._compiling: set[int] = set()
+        self._key_needs: dict[int, set[str]] = {}  # shared term -> results read from it
         self._next_key = 0
         self._scope_counter = 0
         self.warnings: list[str] = []
@@ -272,17 +273,28 @@ class Compiler:
             raise RSStaticError(list(w.diagnostics))
         scope = None if nested else self._open_scope(comps, ifaces)
         try:
+            nodes = [self._term(c, {}, needed, nested=True) for c in comps]
             inner: dict[int, Node] = {}
             fvs: dict[int, tuple[str, ...]] = {}
             if scope is not None:
-                for key_id, (key_term, results) in scope.items():
-                    self._compiling.add(key_id)
-                    try:
-                        inner[key_id] = self._term(key_term, {}, results)
-                    finally:
-                        self._compiling.discard(key_id)
-                    fvs[key_id] = tuple(sorted(free_vars(key_term)))
-            nodes = [self._term(c, {}, needed, nested=True) for c in comps]
+                # the occurrences have said which results they read; compile each shared
+                # term keeping exactly those (again if a shared term asks for more)
+                compiled: dict[int, frozenset[str]] = {}
+                while True:
+                    todo = [k for k in scope
+                            if compiled.get(k) != frozenset(self._key_needs.get(k, ()))]
+                    if not todo:
+                        break
+                    for key_id in todo:
+                        key_term = scope[key_id][0]
+                        wants = frozenset(self._key_needs.get(key_id, ()))
+                        compiled[key_id] = wants
+                        self._compiling.add(key_id)
+                        try:
+                            inner[key_id] = self._term(key_term, {}, wants)
+                        finally:
+                            self._compiling.discard(key_id)
+                        fvs[key_id] = tuple(sorted(free_vars(key_term)))
             if any(isinstance(s, A.Instance) and self.model.schemas.get(s.name) is not None
                    and self.model.schemas[s.name].body is not None
                    for c in comps for s in A.subterms(c)):
@@ -342,15 +354,39 @@ class Compiler:
 
         for d, c in enumerate(comps):
             flatten(c, d)
-        seen_in: dict[A.Term, set[int]] = {}
-        occurrences: dict[A.Term, list[tuple[int, A.Term]]] = {}
-        for fi, (d, c) in enumerate(flat):
-            for s in A.subterms(c):
-                k = share_key(s)
-                if k in self._shared_keys():
-                    continue
-                seen_in.setdefault(k, set()).add(fi)
-                occurrences.setdefault(k, []).append((d, s))
+        outer = self._shared_keys()
+
+        def count(candidates: set[A.Term] | None
+                  ) -> tuple[dict[A.Term, set[int]], dict[A.Term, list[tuple[int, A.Term]]]]:
+            """Occurrences per key; with ``candidates``, only outermost candidate
+            occurrences count (inside a shared SI nothing needs sharing again)."""
+            seen: dict[A.Term, set[int]] = {}
+            occ: dict[A.Term, list[tuple[int, A.Term]]] = {}
+            for fi, (d, c) in enumerate(flat):
+                stack = [c]
+                while stack:
+                    s = stack.pop()
+                    k = share_key(s)
+                    if k not in outer:
+                        seen.setdefault(k, set()).add(fi)
+                        occ.setdefault(k, []).append((d, s))
+                        if candidates is not None and k in candidates:
+                            continue
+                    if isinstance(s, A.Compose):
+                        stack.extend((s.right, s.left))
+                    elif isinstance(s, A.Network | A.Assemblage):
+                        stack.extend(reversed(s.components))
+            return seen, occ
+
+        seen_in, occurrences = count(None)
+        shared = {k for k, m in seen_in.items() if len(m) >= 2}
+        while True:
+            seen_in, occurrences = count(shared)
+            again = {k for k in shared if len(seen_in.get(k, ())) >= 2}
+            if again == shared:
+                break
+            shared = again
+        seen_in = {k: v for k, v in seen_in.items() if k in shared}
         keys: dict[int, tuple[A.Term, frozenset[str]]] = {}
         by_key: dict[A.Term, int] = {}
         for k, members in seen_in.items():
@@ -400,6 +436,8 @@ class Compiler:
                 result_map = tuple((f"__r{i}", r) for i, r in enumerate(t.results))
             else:
                 result_map = tuple((n, n) for n in sorted(bound_names(t)))
+            wants = self._key_needs.setdefault(key_id, set())
+            wants.update(theirs for theirs, mine in result_map if mine in needed)
             iface = self.interface(t)
             return SharedRef(scope_id, key_id, tuple(sorted(free_vars(t))), result_map,
                              needed, tuple(rename.get(p, p) for p in iface.ins),

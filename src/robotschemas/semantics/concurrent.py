@@ -133,6 +133,8 @@ class ConcNode(Node):
         return ended(status, self._binds(comps, ctx))
 
     def _binds(self, comps: tuple[State, ...], ctx: Ctx) -> Binds:
+        if not self.needed:  # nobody reads them: killing has no other effect here
+            return ()
         binds: Binds = ()
         for c in comps:
             binds = merge_binds(binds, c[2] if is_ended(c) else c[0].kill(c, ctx))

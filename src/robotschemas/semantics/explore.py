@@ -15,11 +15,12 @@ Examples
 >>> from ..syntax.parser import parse_program
 >>> r = explore_term(parse_program("port a, b"), "IN[a]<v> : OUT[b, v]", timed=False)
 >>> r.lts.num_states, sorted(r.lts.labels)
-(9, ['a?0', 'a?1', 'b!0', 'b!1', 'tau'])
+(18, ['a?0', 'a?1', 'b!0', 'b!1', 'tau'])
 """
 
 from __future__ import annotations
 
+import gc
 import sys
 import time
 from collections import deque
@@ -125,6 +126,13 @@ def explore(
     write_labels = [[f"{p}?{format_value(v)}" for v in dom] for p, dom in zip(ins, domains,
                                                                              strict=True)]
     port_index = {p: i for i, p in enumerate(ports)}
+    read_labels: dict[tuple[int, Value], str] = {}
+
+    def read_label(j: int, v: Value) -> str:
+        text = read_labels.get((j, v))
+        if text is None:
+            text = read_labels[(j, v)] = f"{ports[j]}!{format_value(v)}"
+        return text
     check_live = max_live is not None and (compiler is None or compiler.may_grow)
 
     def add(s: int, label: str, target: RootState) -> None:
@@ -166,7 +174,7 @@ def explore(
                     if v is not None:
                         ls = list(slots)
                         ls[j] = None
-                        add(s, f"{ports[j]}!{format_value(v)}", (ts, tuple(ls)))
+                        add(s, read_label(j, v), (ts, tuple(ls)))
                 continue
             if check_live and max_live is not None and ts[0].live(ts) > max_live:
                 complete = False
@@ -208,7 +216,7 @@ def explore(
                 if v is not None:
                     ls = list(slots)
                     ls[j] = None
-                    add(s, f"{ports[j]}!{format_value(v)}", (ts, tuple(ls)))
+                    add(s, read_label(j, v), (ts, tuple(ls)))
             for ns in ticks:
                 add(s, TICK, (ns, slots))
             count += 1
@@ -216,6 +224,8 @@ def explore(
                 progress(len(states), len(src), len(queue))
     old_limit = sys.getrecursionlimit()
     sys.setrecursionlimit(max(old_limit, 6_000))  # deep states: `::` nests networks
+    gc_was_on = gc.isenabled()
+    gc.disable()  # states are acyclic tuples: collecting them is wasted work
     try:
         while True:
             try:
@@ -226,6 +236,8 @@ def explore(
                 reason = DEEP
     finally:
         sys.setrecursionlimit(old_limit)
+        if gc_was_on:
+            gc.enable()
     frontier.update(queue)
     names = tuple(sorted(labels, key=labels.__getitem__))
     lts = LTS(

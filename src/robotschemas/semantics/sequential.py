@@ -119,6 +119,8 @@ class SeqNode(Node):
         collect(st[2], out)
 
     def kill(self, st: State, ctx: Ctx) -> Binds:
+        if not self.needed:
+            return ()
         child = st[2]
         binds = child[0].kill(child, ctx)
         if st[1] == 1:
@@ -212,6 +214,8 @@ class InstanceNode(Node):
         return [self._wrapped(ns) for ns in child[0].tick(child, ctx)]
 
     def kill(self, st: State, ctx: Ctx) -> Binds:
+        if not self.needed:
+            return ()
         child = st[1]
         return self._map(child[0].kill(child, ctx))
 

@@ -26,12 +26,13 @@ from typing import Any
 
 from ..expressions import Value
 from .concurrent import ConcNode
+from .sequential import ZeroTimeLoop
 from .core import ABORT, Binds, Ctx, Node, State, Step, View, ended, is_ended, merge_binds, project
 
 __all__ = ["ScopeNode", "SharedRef", "refresh"]
 
 Key = tuple[int, tuple[Value | None, ...]]  # shared term id, values of its free names
-Entry = tuple[Key, int, State, int]  # key, creator component, SI state, live refs
+Entry = tuple[Key, frozenset[int], State, int]  # key, creators, SI state, live refs
 MAX_ROUNDS = 50
 
 
@@ -137,7 +138,8 @@ class ScopeNode(ConcNode):
             comps, table = todo.pop()
             rounds += 1
             if rounds > MAX_ROUNDS * 10:
-                raise RuntimeError("Definition 7 normalisation does not settle")
+                raise ZeroTimeLoop("shared SIs restart each other forever without taking a "
+                                   "step (unguarded recursion at run time)")
             where: dict[Key, set[int]] = {}
             counts: dict[Key, int] = {}
             mine = self.key_ids
@@ -153,19 +155,19 @@ class ScopeNode(ConcNode):
                 collect(e[2], found)
                 for k2, n in found.items():
                     if k2[0] in mine:
-                        where.setdefault(k2, set()).add(e[1])
+                        where.setdefault(k2, set()).update(e[1])
                         counts[k2] = counts.get(k2, 0) + n
             # 1. create the SIs that new references ask for
             created = False
             for key, members in sorted(where.items(), key=lambda kv: repr(kv[0])):
                 found_entry = table.get(key)
                 if found_entry is None or (is_ended(found_entry[2]) and found_entry[3] < 0
-                                           and members == {found_entry[1]}):
+                                           and members <= found_entry[1]):
                     key_id, values = key
                     env = dict(self.base_env)
                     env.update((n, v) for n, v in zip(self.fvs[key_id], values, strict=True)
                                if v is not None)
-                    creator = min(members)
+                    creator = frozenset(members)  # simultaneous activations co-create
                     with self._pushed(table, ctx):
                         firsts = self.inner[key_id].start(env, ctx)
                     for f in firsts[1:]:
@@ -296,7 +298,7 @@ class ScopeNode(ConcNode):
             si = e[2]
             if is_ended(si):
                 continue
-            pm = self.port_maps[e[1]]
+            pm = self.port_maps[min(e[1])]
             where = {p: (own, ref) for p, own, ref in pm}
             cview: dict[str, Value] = {}
             for p in (*si[0].ins, *si[0].outs):

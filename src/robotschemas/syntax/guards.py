@@ -38,37 +38,51 @@ def starts_at_once(
 ) -> bool:
     """Whether ``t`` can end before any step; appends the defined-schema instances it
     starts at once to ``refs``.  ``instant`` says which definitions can end at once."""
-    if refs is None:
-        refs = []
+    ok, abort = _ends_at_once(t, instant, [] if refs is None else refs)
+    return ok or abort
+
+
+def _ends_at_once(t: A.Term, instant: dict[str, bool], refs: list[A.Instance]
+                  ) -> tuple[bool, bool]:
+    """(can end ok at once, can end abort at once), conservatively."""
     if isinstance(t, A.Primitive):
         if t.name == "DELAY":
-            return bool(t.args) and _is_zero(t.args[0])
-        return t.name in _INSTANT
+            return (bool(t.args) and _is_zero(t.args[0]), False)
+        if t.name == "ABORT":
+            return (False, True)
+        return (t.name in _INSTANT, False)
     if isinstance(t, A.Instance):
         if t.name in instant:
             refs.append(t)
-            return instant[t.name]
-        return False
+            return (instant[t.name], instant[t.name])
+        return (False, False)
     if isinstance(t, A.Compose):
-        if t.op in (";", ":"):
-            left = starts_at_once(t.left, instant, refs)
-            if left:
-                return starts_at_once(t.right, instant, refs)
-            return False
+        if t.op == ";":
+            lo, la = _ends_at_once(t.left, instant, refs)
+            if lo or la:
+                return _ends_at_once(t.right, instant, refs)
+            return (False, False)
+        if t.op == ":":
+            lo, la = _ends_at_once(t.left, instant, refs)
+            if lo:
+                ro, ra = _ends_at_once(t.right, instant, refs)
+                return (ro, la or ra)
+            return (False, la)  # P aborting at once ends P : Q at once
         if t.op in ("::", ":;"):
-            left = starts_at_once(t.left, instant, refs)
-            if left:
-                starts_at_once(t.right, instant, refs)
-            return False
+            lo, la = _ends_at_once(t.left, instant, refs)
+            if lo:
+                _ends_at_once(t.right, instant, refs)
+            return (False, la)
     if is_concurrent(t):
         comps, _, _, _ = concurrent_parts(t)
-        ends = [starts_at_once(c, instant, refs) for c in comps]
+        ends = [_ends_at_once(c, instant, refs) for c in comps]
         if isinstance(t, A.Compose) and t.op == "##":
             return ends[0]
         if isinstance(t, A.Compose) and t.op == "#":
-            return any(ends)
-        return all(ends)
-    return False
+            return (any(o for o, _ in ends), any(a for _, a in ends))
+        every = all(o or a for o, a in ends)
+        return (every and all(o for o, _ in ends), every and any(a for _, a in ends))
+    return (False, False)
 
 
 def check_guarded(model: Model) -> list[Diagnostic]:
