@@ -402,8 +402,11 @@ def test_precondition_keeps_the_ports_of_q() -> None:
     def make_q(binds: tuple[tuple[str, object], ...]) -> PortAutomaton:
         return inp("a", "v")
 
-    pa = precondition(primitive("INF"), make_q)
+    # P never ends ok, so no Q is built: Q's ports come from the `ports` argument
+    # (term_automaton passes the static interface of Q), L^T = L^P u L^Q
+    pa = precondition(primitive("INF"), make_q, ports=(("a",), ()))
     assert pa.inputs == ("a",)
+    assert precondition(primitive("INF"), make_q).inputs == ()  # nothing to go on
 
 
 @BOTH

@@ -384,9 +384,6 @@ def precondition(p: PortAutomaton, make_q: Callable[[Binds], PortAutomaton],
     for e in p.abort:
         after(e)
     ins, outs = _ports(p, *variants.values())
-    if ports is None and not variants:  # P never ends ok: learn Q's ports anyway
-        probe = make_q(())
-        ports = (probe.inputs, probe.outputs)
     if ports is not None:  # Q's declared ports, even if P never ends ok
         ins = tuple(dict.fromkeys((*ins, *ports[0])))
         outs = tuple(dict.fromkeys((*outs, *ports[1])))
