@@ -111,7 +111,9 @@ def explore_target(path: str, name: str | None, expr: str | None,
 def _report_problems(exp: Exploration) -> None:
     for message, span in exp.problems:
         where = f"{span}: " if span.line else ""
-        sys.stderr.write(f"{where}note: at run time: {message} (that process aborts)\n")
+        consequence = "" if "outside the port's domain" in message else \
+            " (that process aborts)"
+        sys.stderr.write(f"{where}note: at run time: {message}{consequence}\n")
     if not exp.complete:
         sys.stderr.write(f"rs: warning: exploration incomplete: {exp.reason}; answers that "
                          "depend on the unexplored part are inconclusive\n")

@@ -185,7 +185,7 @@ class Compiler:
             return InNode(rename.get(port, port), t.results[0] if t.results else None, needed)
         if name == "OUT":
             port = _port_name(t)
-            return OutNode(rename.get(port, port), t.args[1])
+            return OutNode(rename.get(port, port), t.args[1], tuple(self.model.domain(port)))
         if name == "DELAY":
             return DelayNode(t.args[0])
         target = t.args[0]

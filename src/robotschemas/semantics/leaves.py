@@ -92,15 +92,21 @@ class InNode(Node):
 
 
 class OutNode(Node):
-    def __init__(self, port: str, expr: A.Expr) -> None:
+    def __init__(self, port: str, expr: A.Expr, domain: tuple[Value, ...] = ()) -> None:
         self.port = port
         self.expr = expr
         self.outs = (port,)
+        self.domain = domain
 
     def start(self, env: Mapping[str, Value], ctx: Ctx) -> list[State]:
         v = eval_or_abort(self.expr, env, ctx)
         if v is None:
             return [ended(ABORT)]
+        if self.domain and v not in self.domain:
+            # allowed (the domain says what the environment may write), but worth a note
+            ctx.problem(RSRuntimeError(
+                f"OUT[{self.port}, ...] writes {format_value(v)}, outside the port's domain "
+                f"{{{', '.join(format_value(d) for d in self.domain)}}}", self.expr.span))
         return [(self, v)]
 
     def steps(self, st: State, view: View, ctx: Ctx) -> list[Step]:

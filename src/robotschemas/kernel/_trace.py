@@ -1,0 +1,133 @@
+"""The record of a run: every event with its time, saved and loaded as JSON.
+
+Events (each a JSON object with ``kind`` and ``t``, the kernel time in units):
+
+========== ==================================================================
+create     ``id``, ``name`` (schema or primitive), ``label`` (with the evaluated
+           arguments), ``parent`` (id of the enclosing instance), ``site`` (the
+           place in the plan, an index into ``sites``), ``args``
+end        ``id``, ``status`` (ok, abort, or stopped: still running when the run
+           stopped), ``cause`` (self, killed, error, abort, stopped), ``bindings``
+read       ``id``, ``port``, ``value``: an instance took a value from its slot
+write      ``id``, ``port``, ``value``: an instance filled its slot
+transfer   ``via`` (the connection's label name), ``value``, ``visible`` (false
+           inside an assemblage)
+input      ``port``, ``value``: the environment wrote a top-level input
+output     ``port``, ``value``: the environment read a top-level output
+kill       ``by`` (enclosing instance), ``op`` (the operator), ``victims`` (ids)
+error      ``id`` (0: the environment), ``message``, ``traceback``
+note       ``id``, ``message``
+stop       ``status``, ``reason``
+========== ==================================================================
+
+Examples
+--------
+>>> t = Trace({"status": "ok"}, [("input", 0.0, "a", 1), ("output", 1.0, "b", 1)])
+>>> [e["kind"] for e in t.events()], t.events()[1]["value"]
+(['input', 'output'], 1)
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from ..errors import RSError
+
+__all__ = ["FORMAT", "Trace", "event_dict"]
+
+FORMAT = "robotschemas-trace"
+VERSION = 1
+
+_FIELDS: dict[str, tuple[str, ...]] = {
+    "create": ("id", "name", "label", "parent", "site", "args"),
+    "end": ("id", "status", "cause", "bindings"),
+    "read": ("id", "port", "value"),
+    "write": ("id", "port", "value"),
+    "transfer": ("via", "value", "visible"),
+    "input": ("port", "value"),
+    "output": ("port", "value"),
+    "kill": ("by", "op", "victims"),
+    "error": ("id", "message", "traceback"),
+    "note": ("id", "message"),
+    "stop": ("status", "reason"),
+}
+
+
+def event_dict(raw: tuple[Any, ...]) -> dict[str, Any]:
+    """The JSON form of one recorded event."""
+    kind = raw[0]
+    out: dict[str, Any] = {"kind": kind, "t": raw[1]}
+    for name, value in zip(_FIELDS[kind], raw[2:], strict=False):
+        out[name] = dict(value) if isinstance(value, dict) else (
+            list(value) if isinstance(value, list) else value)
+    return out
+
+
+class Trace:
+    """The events of one run plus a header (program, seed, status, ...)."""
+
+    def __init__(self, header: dict[str, Any], raw: Iterable[tuple[Any, ...]] = (),
+                 events: list[dict[str, Any]] | None = None) -> None:
+        self.header = header
+        self._raw = list(raw)
+        self._events = events
+
+    def __len__(self) -> int:
+        return len(self._events) if self._events is not None else len(self._raw)
+
+    def events(self) -> list[dict[str, Any]]:
+        """Every event as a dict (see the module doc)."""
+        if self._events is None:
+            self._events = [event_dict(r) for r in self._raw]
+        return self._events
+
+    def of_kind(self, *kinds: str) -> list[dict[str, Any]]:
+        return [e for e in self.events() if e["kind"] in kinds]
+
+    @property
+    def sites(self) -> list[str]:
+        return list(self.header.get("sites", []))
+
+    def to_json(self) -> dict[str, Any]:
+        return {"format": FORMAT, "version": VERSION, **self.header,
+                "events": self.events()}
+
+    def save(self, path: str | Path) -> None:
+        try:
+            with open(path, "w", encoding="utf-8") as f:
+                json.dump(self.to_json(), f, indent=None, separators=(",", ":"))
+                f.write("\n")
+        except OSError as e:
+            raise RSError(f"cannot write {path}: {e.strerror}") from None
+
+    @staticmethod
+    def from_json(data: Any, where: str = "<trace>") -> Trace:
+        if not isinstance(data, dict) or data.get("format") != FORMAT:
+            raise RSError(f"{where} is not a robotschemas trace (saved by rs run --trace)")
+        if data.get("version") != VERSION:
+            raise RSError(f"{where}: trace format version {data.get('version')} is not "
+                          f"supported (this is version {VERSION})")
+        events = data.get("events")
+        if not isinstance(events, list) or not all(
+                isinstance(e, dict) and e.get("kind") in _FIELDS and
+                isinstance(e.get("t"), int | float) for e in events):
+            raise RSError(f"{where}: malformed events")
+        header = {k: v for k, v in data.items() if k not in ("format", "version", "events")}
+        return Trace(header, events=events)
+
+    @staticmethod
+    def load(path: str | Path) -> Trace:
+        try:
+            with open(path, encoding="utf-8") as f:
+                data = json.load(f)
+        except FileNotFoundError:
+            raise RSError(f"cannot read {path}: no such file") from None
+        except json.JSONDecodeError as e:
+            raise RSError(f"cannot read {path}: not JSON ({e.msg}, line {e.lineno})") \
+                from None
+        except OSError as e:
+            raise RSError(f"cannot read {path}: {e.strerror}") from None
+        return Trace.from_json(data, str(path))

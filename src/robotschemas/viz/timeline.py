@@ -1,0 +1,232 @@
+"""Timeline pictures of kernel runs: who lived when, how it ended, what it read and wrote.
+
+One row per place in the plan (a schema instance or primitive in the text); each
+activation is a bar from its creation to its end, coloured by how it ended (ok, abort,
+killed, error, or still running when the run stopped).  Activations that overlap in time
+(the copies of ``::``) get lanes of their own.  Reads are drawn as down triangles and
+writes as up triangles on the bar; the environment's writes of inputs and reads of
+outputs have a lane of their own at the bottom, with their values.  Drawn with
+matplotlib's Agg canvas (no display, no global pyplot state); the file's extension
+picks the format (``.svg``, ``.png``, ``.pdf``).
+
+Examples
+--------
+>>> from robotschemas.kernel import run
+>>> r = run("port a\\nT = DELAY[2] ; IN[a]<v>", "T", inputs=["a=1@3"])
+>>> rows = timeline_rows(r.trace)
+>>> [(row.label, [(round(b.start), round(b.end), b.how) for b in row.bars]) for row in rows]
+[('T', [(0, 3, 'ok')]), ('DELAY[2]', [(0, 2, 'ok')]), ('IN[a]<v>', [(2, 3, 'ok')])]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import RSError
+
+__all__ = ["Bar", "Row", "draw_timeline", "timeline_rows"]
+
+COLOURS = {
+    "ok": "#4caf50",
+    "abort": "#e53935",
+    "killed": "#fb8c00",
+    "error": "#8e0000",
+    "stopped": "#9e9e9e",
+    "running": "#9e9e9e",
+}
+
+
+@dataclass
+class Bar:
+    id: int
+    label: str
+    start: float
+    end: float
+    how: str  # ok | abort | killed | error | stopped
+    lane: int = 0
+    reads: list[tuple[float, str]] = field(default_factory=list)
+    writes: list[tuple[float, str]] = field(default_factory=list)
+
+
+@dataclass
+class Row:
+    site: int
+    label: str
+    depth: int
+    bars: list[Bar] = field(default_factory=list)
+    lanes: int = 1
+
+
+def _show(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return f"{v:.3g}"
+    return str(v)
+
+
+def timeline_rows(trace: Any) -> list[Row]:
+    """The rows of the picture (one per place in the plan), in order of first use."""
+    events = trace.events() if hasattr(trace, "events") else trace["events"]
+    header = trace.header if hasattr(trace, "header") else trace
+    end_time = float(header.get("time", 0.0) or 0.0)
+    rows: dict[int, Row] = {}
+    bars: dict[int, Bar] = {}
+    depth: dict[int, int] = {}
+    for e in events:
+        kind = e["kind"]
+        if kind == "create":
+            pid = e["id"]
+            parent = e.get("parent")
+            depth[pid] = depth.get(parent, -1) + 1 if parent is not None else 0
+            site = int(e.get("site", pid))
+            row = rows.get(site)
+            if row is None:
+                row = rows[site] = Row(site, str(e.get("label", e["name"])), depth[pid])
+            bar = Bar(pid, str(e.get("label", "")), float(e["t"]), end_time, "running")
+            bars[pid] = bar
+            row.bars.append(bar)
+        elif kind == "end":
+            bar = bars.get(e["id"])
+            if bar is not None:
+                bar.end = float(e["t"])
+                cause = e.get("cause", "self")
+                status = e.get("status", "ok")
+                bar.how = ("killed" if cause == "killed" else "error" if cause == "error"
+                           else "stopped" if status == "stopped" else str(status))
+        elif kind in ("read", "write"):
+            bar = bars.get(e["id"])
+            if bar is not None:
+                item = (float(e["t"]), f"{e['port']}={_show(e['value'])}")
+                (bar.reads if kind == "read" else bar.writes).append(item)
+        elif kind == "stop":
+            end_time = float(e["t"])
+    for bar in bars.values():
+        if bar.how == "running":
+            bar.end = max(bar.end, end_time)
+    for row in rows.values():
+        ends: list[float] = []
+        for bar in row.bars:
+            for lane, last in enumerate(ends):
+                if bar.start >= last:
+                    bar.lane = lane
+                    ends[lane] = max(bar.end, bar.start)
+                    break
+            else:
+                bar.lane = len(ends)
+                ends.append(max(bar.end, bar.start))
+        row.lanes = max(1, min(len(ends), 4))
+        for bar in row.bars:
+            bar.lane = min(bar.lane, 3)
+    return list(rows.values())
+
+
+def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
+                  max_rows: int = 40, width: float = 11.0) -> None:
+    """Draw the timeline of ``trace`` (a :class:`~robotschemas.kernel.Trace` or its JSON)
+    into ``path``."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    header = trace.header if hasattr(trace, "header") else trace
+    events = trace.events() if hasattr(trace, "events") else trace["events"]
+    rows = timeline_rows(trace)
+    hidden = max(0, len(rows) - max_rows)
+    rows = rows[:max_rows]
+    env = [e for e in events if e["kind"] in ("input", "output")]
+    end_time = float(header.get("time", 0.0) or 0.0)
+    span = max([end_time, *(b.end for r in rows for b in r.bars), 1.0])
+    lane_h = 0.8
+    heights = [r.lanes * lane_h + 0.4 for r in rows] + ([1.2] if env else [])
+    total = sum(heights) or 1.0
+    fig = Figure(figsize=(width, min(2.0 + 0.42 * total, 40.0)))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    y = 0.0
+    ticks, labels = [], []
+    reads_x: list[float] = []
+    reads_y: list[float] = []
+    writes_x: list[float] = []
+    writes_y: list[float] = []
+    for row, h in zip(rows, heights, strict=False):
+        top = y
+        for bar in row.bars:
+            by = top + 0.2 + bar.lane * lane_h
+            colour = COLOURS.get(bar.how, "#9e9e9e")
+            width_ = bar.end - bar.start
+            if width_ <= 1e-9:
+                ax.plot([bar.start], [by + lane_h / 2], marker="D", color=colour,
+                        markersize=5, zorder=3)
+            else:
+                ax.broken_barh([(bar.start, width_)], (by + 0.08, lane_h - 0.16),
+                               facecolors=colour, edgecolor="#37474f", linewidth=0.4,
+                               hatch="//" if bar.how == "stopped" else None, alpha=0.9)
+            if bar.how == "killed":
+                ax.plot([bar.end], [by + lane_h / 2], marker="x", color="#37474f",
+                        markersize=6, zorder=4)
+            mid = by + lane_h / 2
+            reads_x += [t for t, _ in bar.reads]
+            reads_y += [mid] * len(bar.reads)
+            writes_x += [t for t, _ in bar.writes]
+            writes_y += [mid] * len(bar.writes)
+            marks = bar.reads + bar.writes
+            if 0 < len(marks) <= 6 and len(row.bars) <= 12:
+                for t, text in sorted(marks):
+                    ax.annotate(text, (t, mid), xytext=(2, 5), textcoords="offset points",
+                                fontsize=6, color="#263238")
+        ticks.append(top + h / 2)
+        labels.append("  " * min(row.depth, 6) + _clip(row.label))
+        y += h
+    if env:
+        mid = y + 0.6
+        for e in env:
+            is_in = e["kind"] == "input"
+            ax.plot([e["t"]], [mid], marker=">" if is_in else "<",
+                    color="#1565c0" if is_in else "#6a1b9a", markersize=6, zorder=3)
+        if len(env) <= 40:
+            for e in env:
+                sign = "?" if e["kind"] == "input" else "!"
+                ax.annotate(f"{e['port']}{sign}{_show(e['value'])}", (e["t"], mid),
+                            xytext=(2, 6), textcoords="offset points", fontsize=6,
+                            rotation=30, color="#263238")
+        ticks.append(mid)
+        labels.append("environment")
+        y += 1.2
+    if reads_x:
+        ax.scatter(reads_x, reads_y, marker="v", s=14, color="#1e88e5", zorder=5,
+                   linewidths=0)
+    if writes_x:
+        ax.scatter(writes_x, writes_y, marker="^", s=14, color="#8e24aa", zorder=5,
+                   linewidths=0)
+    ax.set_ylim(y, 0)
+    ax.set_xlim(-0.02 * span, span * 1.02)
+    ax.set_yticks(ticks)
+    ax.set_yticklabels(labels, fontsize=7, family="monospace")
+    ax.set_xlabel("time (units)" + ("" if header.get("clock") != "realtime" else
+                                    f", 1 unit = {header.get('time_scale')} s"))
+    ax.grid(axis="x", color="#eceff1", linewidth=0.6)
+    ax.set_axisbelow(True)
+    name = header.get("definition") or header.get("term") or "run"
+    status = header.get("status", "?")
+    ax.set_title(title or f"{name}: {status} at t={end_time:g} (seed {header.get('seed', 0)}"
+                 f", {header.get('clock', 'virtual')} time)"
+                 + (f"; {hidden} more rows not shown" if hidden else ""), fontsize=9)
+    handles = [Patch(color=COLOURS[k], label=k) for k in ("ok", "abort", "killed",
+                                                           "error", "stopped")]
+    handles += [Line2D([], [], marker="v", linestyle="", color="#1e88e5", label="read"),
+                Line2D([], [], marker="^", linestyle="", color="#8e24aa", label="write")]
+    ax.legend(handles=handles, fontsize=6, loc="upper left", bbox_to_anchor=(1.0, 1.0),
+              frameon=False)
+    fig.tight_layout()
+    try:
+        fig.savefig(str(path))
+    except (OSError, ValueError) as e:
+        raise RSError(f"cannot write {path}: {e}") from None
+
+
+def _clip(text: str, n: int = 34) -> str:
+    return text if len(text) <= n else text[: n - 1] + "…"
