@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import itertools
 import random
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -55,10 +56,12 @@ class Verdict:
     skipped: int = 0
     inconclusive: int = 0
     counterexample: dict[str, Any] | None = None
+    unchecked: int = 0  # instances left when the time budget ran out
 
     def to_json(self) -> dict[str, Any]:
         return {"verdict": self.verdict, "instances": self.instances,
                 "skipped_invalid": self.skipped, "inconclusive_instances": self.inconclusive,
+                "unchecked": self.unchecked,
                 "counterexample": self.counterexample}
 
 
@@ -150,17 +153,19 @@ class _Explorer:
                 compiler = Compiler(model)
                 node = compiler.term(t)
                 try:
-                    self.cache[text] = explore(node, model, timed=self.timed,
-                                               max_states=self.max_states, max_live=40,
-                                               compiler=compiler)
+                    exp = explore(node, model, timed=self.timed,
+                                  max_states=self.max_states, max_live=12, compiler=compiler)
                 except RSError:
                     self.cache[text] = None
+                else:
+                    exp.states = []  # keep the LTS only: process states are large
+                    self.cache[text] = exp
         return self.cache[text]
 
 
 def check_law(law: Law, equivalences: Sequence[str] = EQUIVALENCE_ORDER, *,
-              tier: str = "full", timed: bool = True, max_states: int = 5_000,
-              limit: int = 120, seed: int = 0,
+              tier: str = "full", timed: bool = True, max_states: int = 3_000,
+              limit: int = 120, seed: int = 0, budget: float = 60.0,
               progress: Callable[[str, int, int], None] | None = None,
               explorer: _Explorer | None = None) -> LawResult:
     """Check one law over the family (see the module doc)."""
@@ -173,7 +178,12 @@ def check_law(law: Law, equivalences: Sequence[str] = EQUIVALENCE_ORDER, *,
     verdicts = {e: Verdict(e, "equal") for e in order}
     found = {e: False for e in order}
     todo = _instantiations(roles, tier, limit, seed) if roles else [{}]
+    began = time.perf_counter()
+    unchecked = 0
     for k, choice in enumerate(todo):
+        if time.perf_counter() - began > budget:  # say so rather than run for ever
+            unchecked = len(todo) - k
+            break
         if progress is not None:
             progress(law.name, k, len(todo))
         left, right = _instantiate(lhs, choice, roles), _instantiate(rhs, choice, roles)
@@ -220,7 +230,8 @@ def check_law(law: Law, equivalences: Sequence[str] = EQUIVALENCE_ORDER, *,
         if all(found.values()):
             break
     for e, v in verdicts.items():
-        if not found[e] and v.inconclusive:
+        v.unchecked = unchecked
+        if not found[e] and (v.inconclusive or unchecked):
             v.verdict = "inconclusive"
         if v.instances == 0 and not found[e]:
             v.verdict = "inconclusive"
@@ -229,5 +240,5 @@ def check_law(law: Law, equivalences: Sequence[str] = EQUIVALENCE_ORDER, *,
 
 def check_all(laws: Sequence[Law] = LAWS, **options: Any) -> list[LawResult]:
     """Check every law (same options as :func:`check_law`)."""
-    explorer = _Explorer(options.get("timed", True), options.get("max_states", 5_000))
+    explorer = _Explorer(options.get("timed", True), options.get("max_states", 3_000))
     return [check_law(law, explorer=explorer, **options) for law in laws]

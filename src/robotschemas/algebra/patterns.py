@@ -63,8 +63,12 @@ def map_term(t: A.Term, fn: Callable[[A.Term], A.Term | None]) -> A.Term:
 
 def substitute(pattern: A.Term, subst: Mapping[str, A.Term]) -> A.Term:
     """``pattern`` with every metavariable replaced by its term in ``subst``."""
-    return map_term(pattern, lambda t: subst.get(t.name) if is_metavariable(
-        t, tuple(subst)) else None)  # type: ignore[union-attr]
+    def fill(t: A.Term) -> A.Term | None:
+        if isinstance(t, A.Instance) and is_metavariable(t, tuple(subst)):
+            return subst[t.name]
+        return None
+
+    return map_term(pattern, fill)
 
 
 def match(pattern: A.Term, term: A.Term, subst: dict[str, A.Term] | None = None

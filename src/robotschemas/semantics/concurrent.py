@@ -38,10 +38,64 @@ from .core import (
     project,
 )
 
-__all__ = ["ConcNode", "PortMap"]
+__all__ = ["ABORTED", "AbortedNode", "ConcNode", "PortMap"]
 
 #: how a component port is reached: ("own", slot index) or ("ext", parent port name)
 PortMap = dict[str, tuple[str, int | str]]
+
+
+class AbortedNode(Node):
+    """What is left of a network some part of which has ended abort: it runs like the
+    remaining part and ends abort whatever that part's status.  One such mark is
+    enough (it absorbs another), which keeps ``DELAY[1] :: ABORT`` finite."""
+
+    def _wrap(self, inner: State) -> State:
+        if is_ended(inner):
+            return ended(ABORT, inner[2])
+        return inner if inner[0] is self else (self, inner)
+
+    def start(self, env: Mapping[str, Value], ctx: Ctx) -> list[State]:
+        raise TypeError("AbortedNode is never started")
+
+    def steps(self, st: State, view: View, ctx: Ctx) -> list[Step]:
+        inner = st[1]
+        return [(lab, self._wrap(ns), eff, urg)
+                for lab, ns, eff, urg in inner[0].steps(inner, view, ctx)]
+
+    def tick(self, st: State, ctx: Ctx) -> list[State]:
+        inner = st[1]
+        return [self._wrap(ns) for ns in inner[0].tick(inner, ctx)]
+
+    def kill(self, st: State, ctx: Ctx) -> Binds:
+        inner = st[1]
+        return inner[0].kill(inner, ctx)  # type: ignore[no-any-return]
+
+    def describe(self, st: State) -> str:
+        inner = st[1]
+        return f"aborted({inner[0].describe(inner)})"
+
+    def live(self, st: State) -> int:
+        inner = st[1]
+        return int(inner[0].live(inner))
+
+    def alive_schemas(self, st: State, out: set[str]) -> None:
+        inner = st[1]
+        inner[0].alive_schemas(inner, out)
+
+    has_refs = True  # it may hold references: it passes refresh and collect through
+
+    def refresh(self, st: State, ctx: Ctx) -> list[State]:
+        from .sharing import refresh
+
+        return [self._wrap(ns) for ns in refresh(st[1], ctx)]
+
+    def collect_refs(self, st: State, out: dict[Any, int]) -> None:
+        from .sharing import collect
+
+        collect(st[1], out)
+
+
+ABORTED = AbortedNode()
 
 
 class ConcNode(Node):
@@ -120,14 +174,19 @@ class ConcNode(Node):
             return None
         if self.kind == "##" and running[0] != 0:
             return None
+        aborted = False
         for i, c in enumerate(comps):
             if i == running[0]:
                 continue
-            # an ended-abort component decides a network's status; for `P ## Q` the
-            # status of an ended Q does not matter
-            if (c[1] != OK and self.kind == "net") or project(c[2], self.needed):
+            if project(c[2], self.needed):
                 return None
-        return comps[running[0]]
+            # an ended-abort component decides a network's status (the rest then runs
+            # "marked aborted"); for `P ## Q` the status of an ended Q does not matter
+            aborted = aborted or (c[1] != OK and self.kind == "net")
+        alone = comps[running[0]]
+        if aborted and alone[0] is not ABORTED:
+            return (ABORTED, alone)
+        return alone
 
     def _finish(self, comps: tuple[State, ...], status: int, ctx: Ctx) -> State:
         return ended(status, self._binds(comps, ctx))

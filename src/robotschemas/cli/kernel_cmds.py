@@ -1,0 +1,192 @@
+"""``rs run`` and ``rs conform``: run a plan in the kernel; check a recorded run.
+
+``rs run`` exits 0 when the run ended ok or was still running when it stopped
+(``--until``), 1 when it ended abort or got stuck, 2 on errors in the input.
+``rs conform`` exits 0 when the run is a behaviour of the semantics, 1 when it is not
+(or the check is inconclusive), 2 on errors.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from ..errors import RSError, RSStaticError
+from ..expressions import format_value
+from .common import CommandError, emit_json, load, print_diagnostics
+
+__all__ = ["register"]
+
+
+def _number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError("must not be negative")
+    return value
+
+
+def _positive(text: str) -> float:
+    value = _number(text)
+    if value == 0:
+        raise argparse.ArgumentTypeError("must be positive")
+    return value
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError("must be at least 1")
+    return value
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser("run", help="run a plan in the kernel (virtual time by default)",
+                       description="Run definition NAME of FILE (or -e TERM) with its basic "
+                       "schemas in Python (--schemas), in virtual time or in real time.")
+    p.add_argument("file", help="an RS file")
+    p.add_argument("name", nargs="?", help="the definition to run")
+    p.add_argument("-e", dest="expr", metavar="TERM", help="run this term instead")
+    p.add_argument("--schemas", action="append", default=[], metavar="MODULE.py",
+                   help="Python module with the schemas, environment and world (repeatable)")
+    p.add_argument("--seed", type=int, default=0, metavar="N",
+                   help="seed of RAN, automaton choices and the schemas' randomness "
+                   "(default 0)")
+    p.add_argument("--until", type=_number, metavar="T", help="stop at time T")
+    p.add_argument("--realtime", action="store_true",
+                   help="run against the wall clock (with a live view on a terminal)")
+    p.add_argument("--time-scale", type=_positive, default=1.0, metavar="S",
+                   help="seconds per time unit with --realtime (default 1)")
+    p.add_argument("--input", action="append", default=[], metavar="PORT=VALUE@TIME",
+                   help="the environment writes VALUE to top-level input PORT at TIME "
+                   "(repeatable)")
+    p.add_argument("--ran-mean", type=_number, default=1.0, metavar="T",
+                   help="mean delay of RAN in time units (default 1)")
+    p.add_argument("--max-events", type=_count, default=10_000_000, metavar="N",
+                   help="stop (status running) after N events (default 10000000)")
+    p.add_argument("--trace", metavar="F.json", help="save every event as JSON")
+    p.add_argument("--timeline", metavar="F.svg", help="draw the run (svg, png or pdf)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(handler=cmd_run)
+
+    p = sub.add_parser("conform", help="is a recorded run a behaviour of the semantics",
+                       description="Check that TRACE (saved by rs run --trace) is a behaviour "
+                       "of definition NAME of FILE in the timed semantics; NAME '-' takes "
+                       "the term recorded in the trace.")
+    p.add_argument("file", help="an RS file")
+    p.add_argument("name", help="the definition that was run ('-': as recorded)")
+    p.add_argument("trace", help="a trace saved by rs run --trace")
+    p.add_argument("--max-states", type=_count, default=200_000, metavar="N",
+                   help="states reachable between two labels before giving up "
+                   "(default 200000)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(handler=cmd_conform)
+
+
+def _schemas(paths: list[str]) -> Any:
+    from ..kernel import SchemaSet, load_schemas
+
+    out = SchemaSet()
+    for path in paths:
+        out.update(load_schemas(path))
+    return out
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from ..kernel import run
+
+    if (args.name is None) == (args.expr is None):
+        raise CommandError("rs: error: give either a definition NAME or -e TERM")
+    loaded = load(args.file)
+    schemas = _schemas(args.schemas)
+    live = None
+    if args.realtime and not args.json and sys.stderr.isatty():
+        from ..kernel._live import LiveView
+
+        live = LiveView()
+    try:
+        result = run(loaded.program, args.name, term=args.expr, schemas=schemas,
+                     seed=args.seed, until=args.until, realtime=args.realtime,
+                     time_scale=args.time_scale, inputs=args.input,
+                     ran_mean=args.ran_mean, max_events=args.max_events, file=loaded.path,
+                     source=loaded.source, observer=live)
+    except RSStaticError as e:
+        print_diagnostics(e.diagnostics, loaded.source)
+        raise CommandError("", 2) from None
+    wrote = []
+    if args.trace:
+        result.trace.save(args.trace)
+        wrote.append(f"trace {args.trace}")
+    if args.timeline:
+        from ..viz.timeline import draw_timeline
+
+        draw_timeline(result.trace, args.timeline)
+        wrote.append(f"timeline {args.timeline}")
+    for w in result.warnings:
+        sys.stderr.write(f"rs: warning: {w}\n")
+    if args.json:
+        emit_json(result.to_json())
+    else:
+        _print_run(args, result, wrote)
+    return 0 if result.status in ("ok", "running") else 1
+
+
+def _print_run(args: argparse.Namespace, r: Any, wrote: list[str]) -> None:
+    what = args.name or "the term"
+    clock = f"real time, {args.time_scale:g} s per unit" if args.realtime else "virtual time"
+    out = [f"{what}: {r.status} at t={r.time:g} (seed {r.seed}, {clock}, {r.events} events)"]
+    if r.reason and r.reason != "until":
+        out.append(f"  stopped: {r.reason}")
+    if r.bindings:
+        out.append("  bindings: " + ", ".join(f"{k}={format_value(v)}"
+                                              for k, v in sorted(r.bindings.items())))
+    if r.outputs:
+        shown = r.outputs[:20]
+        out.append("  outputs: " + ", ".join(
+            f"{o['port']}!{format_value(o['value'])}@{o['time']:g}" for o in shown)
+            + (f" ... ({len(r.outputs)} in all)" if len(r.outputs) > len(shown) else ""))
+    for e in r.errors:
+        out.append(f"  error in instance {e['id']}: {e['message']}")
+    if r.status == "stuck":
+        out.append("  nothing can happen any more; waiting:")
+        for w in r.waiting[:30]:
+            who = f"{w['name']} (#{w['id']})" if w["id"] else w["name"]
+            out.append(f"    {who} waits for {w['waits_for']}")
+    for w in wrote:
+        out.append(f"  wrote {w}")
+    sys.stdout.write("\n".join(out) + "\n")
+
+
+def cmd_conform(args: argparse.Namespace) -> int:
+    from ..kernel import Trace
+    from ..kernel.conform import conforms
+
+    loaded = load(args.file)
+    trace = Trace.load(args.trace)
+    name = None if args.name == "-" else args.name
+    term = trace.header.get("term") if name is None else None
+    if name is not None and trace.header.get("definition") not in (None, name):
+        sys.stderr.write(f"rs: warning: the trace was recorded from "
+                         f"'{trace.header.get('definition')}', not '{name}'\n")
+    try:
+        result = conforms(loaded.program, name, trace, term=term, max_states=args.max_states)
+    except RSStaticError as e:
+        print_diagnostics(e.diagnostics, loaded.source)
+        raise CommandError("", 2) from None
+    except RSError as e:
+        raise CommandError(f"rs: error: {e}") from None
+    if args.json:
+        emit_json(result.to_json())
+    else:
+        verdict = {True: "conforms", False: "does NOT conform", None: "inconclusive"}
+        lines = [f"{args.trace}: {verdict[result.conforms]}: {result.message}"]
+        if result.event is not None:
+            lines.append(f"  the event: {result.event}")
+        sys.stdout.write("\n".join(lines) + "\n")
+    return 0 if result.conforms else 1
