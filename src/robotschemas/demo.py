@@ -1,0 +1,206 @@
+"""``make demo``: the main jobs of robotschemas on the paper's examples.
+
+1. the paper transcribed (``examples/paper.rs``) is checked and summarised;
+2. the examples made closed (``examples/closed.rs``) are explored and analysed, and one
+   LTS is drawn;
+3. the paper's algebraic laws are checked against the semantics (a quick pass), and one
+   claimed equation is shown to fail with a replayed witness, explained in words;
+4. the plans of ``examples/robots`` run on the kernel in virtual time (when present).
+
+Run with ``python -m robotschemas.demo [OUTDIR]`` (default ``out/``).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+import time
+
+from rich.console import Console
+from rich.table import Table
+
+from .algebra.checker import _Explorer, check_law
+from .algebra.laws import LAWS
+from .algebra.report import summary_counts, verdict_word
+from .cli.syntax_cmds import definition_summary
+from .equivalence import compare
+from .semantics.analysis import analyse
+from .semantics.explore import explore_definition, explore_term
+from .syntax.check import check_program
+from .syntax.parser import parse_program
+from .viz.dot import lts_to_dot, render_svg
+
+__all__ = ["main"]
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def _examples_dir() -> str:
+    for cand in (os.path.join(os.getcwd(), "examples"),
+                 os.path.join(HERE, "..", "..", "examples")):
+        if os.path.isfile(os.path.join(cand, "paper.rs")):
+            return os.path.abspath(cand)
+    raise SystemExit("demo: cannot find the examples/ folder (run it from the project)")
+
+
+def _yes(v: bool | None) -> str:
+    return "?" if v is None else ("yes" if v else "no")
+
+
+def paper(console: Console, examples: str) -> None:
+    path = os.path.join(examples, "paper.rs")
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    result = check_program(parse_program(text, path))
+    errors = len(result.errors)
+    console.rule("[bold]1. The paper, transcribed")
+    console.print(f"rs check {os.path.relpath(path)}: "
+                  f"{'ok' if not errors else f'{errors} errors'}, "
+                  f"{len(result.model.definitions())} definitions")
+    table = Table(show_lines=False)
+    for col in ("definition", "ports in | out", "results", "operators"):
+        table.add_column(col)
+    for row in definition_summary(result.model):
+        head = row["name"] + (f"[{', '.join(row['params'])}]" if row["params"] else "")
+        table.add_row(head, f"{', '.join(row['ins']) or '-'} | {', '.join(row['outs']) or '-'}",
+                      ", ".join(row["results"]) or "-", " ".join(row["operators"]))
+    console.print(table)
+
+
+def analysis(console: Console, examples: str, out: str) -> None:
+    path = os.path.join(examples, "closed.rs")
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    prog = parse_program(text, path)
+    console.rule("[bold]2. Meaning and analysis (timed semantics)")
+    table = Table()
+    for col in ("plan", "states", "transitions", "can succeed", "can abort",
+                "can get stuck", "must terminate", "states/s"):
+        table.add_column(col)
+    for name in ("Relay15", "Both16", "Ring3", "Machine24", "Plan13", "Plan29", "Alarm37"):
+        exp = explore_definition(prog, name)
+        a = analyse(exp)
+        rate = f"{exp.lts.num_states / exp.seconds:,.0f}" if exp.seconds else "-"
+        table.add_row(name, str(a.states), str(a.transitions), _yes(a.can_succeed),
+                      _yes(a.can_abort), _yes(a.can_get_stuck), _yes(a.must_terminate), rate)
+    console.print(table)
+    both = explore_definition(prog, "Both16")
+    ticks = _ticks_before_writes(both)
+    console.print(f"(16): on every path T1 writes a and T2 writes b after {sorted(ticks)} "
+                  "tick(s): their last processes start at the same tick.")
+    relay = explore_definition(prog, "Relay15")
+    dot = lts_to_dot(relay.lts, "Relay15", relay.describe)
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, "relay15.dot"), "w", encoding="utf-8") as f:
+        f.write(dot)
+    if shutil.which("dot"):
+        with open(os.path.join(out, "relay15.svg"), "w", encoding="utf-8") as f:
+            f.write(render_svg(dot))
+        console.print(f"drew the LTS of (15) as {os.path.join(out, 'relay15.svg')}")
+    else:
+        console.print(f"wrote {os.path.join(out, 'relay15.dot')} (install graphviz to get "
+                      "the SVG)")
+
+
+def _ticks_before_writes(exp) -> set[int]:  # type: ignore[no-untyped-def]
+    """Tick counts at which a or b is written, over all paths (small LTSs only)."""
+    lts = exp.lts
+    succ = lts.successors()
+    found: set[int] = set()
+    seen = set()
+    stack = [(lts.initial, 0)]
+    while stack:
+        s, ticks = stack.pop()
+        if (s, ticks) in seen or ticks > 10:
+            continue
+        seen.add((s, ticks))
+        for a, t in succ[s]:
+            label = lts.labels[a]
+            if label in ("a!1", "b!1"):
+                found.add(ticks)
+            stack.append((t, ticks + (label == "tick")))
+    return found
+
+
+def algebra(console: Console) -> None:
+    console.rule("[bold]3. The paper's algebra, checked (quick pass; rs laws for the "
+                 "full family)")
+    began = time.perf_counter()
+    explorer = _Explorer(True, 2_000)
+    results = [check_law(law, ("strong",), tier="quick", limit=16, budget=4.0,
+                         explorer=explorer) for law in LAWS]
+    table = Table()
+    for col in ("law", "equation", "paper", "strong bisimilarity", "agrees"):
+        table.add_column(col)
+    for r in results:
+        agree = r.confirmed("strong")
+        style = {True: "green", False: "bold red", None: "yellow"}[agree]
+        table.add_row(r.law.name, f"{r.law.lhs} = {r.law.rhs}",
+                      "=" if r.law.claim == "equal" else "No",
+                      verdict_word(r, "strong"),
+                      f"[{style}]{ {True: 'yes', False: 'NO', None: '?'}[agree] }[/]")
+    console.print(table)
+    c = summary_counts(results)
+    console.print(f"{c['agrees']} claims agree with the semantics, {c['disagrees']} do not, "
+                  f"{c['inconclusive']} inconclusive ({time.perf_counter() - began:.0f} s). "
+                  "docs/laws.md has every counterexample.")
+    console.rule("[bold]One claimed equation that fails")
+    program = "port a, b\n"
+    left, right = "INF # NULL", "INF ## NULL ## INF"
+    a = explore_term(program, left).lts
+    b = explore_term(program, right).lts
+    result = compare(a, b, "strong")
+    w = result.witness
+    console.print(f"(28) says A # B = A ## B ## A.  With A = INF and B = NULL:\n"
+                  f"  rs equal -e '{left}' -e '{right}'  ->  "
+                  f"{'equal' if result.equal else 'NOT equal'}")
+    if w is not None:
+        console.print(f"  witness: {', '.join(w.trace) or '(empty)'}   formula {w.formula} "
+                      f"(holds on the {'left' if w.holds_in == 0 else 'right'} only; "
+                      "replayed on both)")
+        console.print(f"  {w.explanation}")
+        console.print(
+            "  In words: INF # NULL ends ok at once, because NULL ends and kills INF. On the "
+            "right, NULL ## INF also ends at once, killing its INF; but that INF is the same "
+            "SI as the outer one (Definition 7), so the outer INF is killed too and the "
+            "whole ends abort: the paper's definition (28) gives a different status.")
+
+
+def kernel(console: Console, out: str) -> None:
+    try:
+        from .kernel import demo as kdemo
+    except ImportError:
+        return
+    run = getattr(kdemo, "run_examples", None)
+    if run is None:
+        return
+    console.rule("[bold]4. Plans running on the kernel (virtual time)")
+    began = time.perf_counter()
+    rows = run(os.path.join(out, "robots"), formats=("svg",))
+    table = Table()
+    for col in ("example", "status", "virtual time", "events", "timeline"):
+        table.add_column(col)
+    for name, status, t, events in rows:
+        table.add_row(name, status, f"{t:g}", str(events),
+                      os.path.join(out, "robots", f"{name}.svg"))
+    console.print(table)
+    console.print(f"{len(rows)} plans ran in {time.perf_counter() - began:.1f} s of wall time")
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    out = args[0] if args else "out"
+    console = Console()
+    examples = _examples_dir()
+    began = time.perf_counter()
+    paper(console, examples)
+    analysis(console, examples, out)
+    algebra(console)
+    kernel(console, out)
+    console.rule(f"done in {time.perf_counter() - began:.0f} s; pictures in {out}/")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
