@@ -45,7 +45,12 @@ def main(argv: list[str] | None = None) -> int:
     for name in chosen:
         module = importlib.import_module(f"{__package__ or 'bench'}.bench_{name}")
         print(f"== bench_{name}", flush=True)
-        code = max(code, int(module.main(list(rest))))
+        try:
+            code = max(code, int(module.main(list(rest))))
+        except SystemExit as e:  # e.g. an option this benchmark does not take
+            print(f"bench_{name} stopped (exit {e.code}); going on with the others",
+                  flush=True)
+            code = max(code, e.code if isinstance(e.code, int) else 2)
     return code
 
 
