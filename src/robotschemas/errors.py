@@ -18,6 +18,7 @@ plan.rs:1:5: error: undefined schema 'Foo'
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 __all__ = [
     "NO_SPAN",
@@ -32,9 +33,12 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, order=True)
-class Span:
-    """A region of source text: 1-based line and column, end exclusive."""
+class Span(NamedTuple):
+    """A region of source text: 1-based line and column, end exclusive.
+
+    A named tuple (not a dataclass) because the parser makes one per node: tuples are
+    made several times faster.
+    """
 
     file: str
     line: int

@@ -26,8 +26,8 @@ from typing import Any
 
 from ..expressions import Value
 from .concurrent import ConcNode
-from .sequential import ZeroTimeLoop
 from .core import ABORT, Binds, Ctx, Node, State, Step, View, ended, is_ended, merge_binds, project
+from .sequential import ZeroTimeLoop
 
 __all__ = ["ScopeNode", "SharedRef", "refresh"]
 

@@ -31,6 +31,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from ..errors import RSSyntaxError, Span
 from . import ast as A
 from ._build import Builder, tok_span
+from ._fast import FastParser, Unparsed
 
 __all__ = ["grammar_text", "parse_expr", "parse_program", "parse_term"]
 
@@ -111,6 +112,13 @@ def _parser() -> Lark:
         maybe_placeholders=False,
         lexer_callbacks={"COMMENT": _collect_comment},
     )
+
+
+@lru_cache(maxsize=1)
+def _fast() -> FastParser:
+    """The same tables, driven by a leaner loop (see ``_fast.py``)."""
+    return FastParser(_parser(), _CONTINUE_AFTER, _CONTINUE_BEFORE, _BRACKET_OPEN,
+                      _BRACKET_CLOSE)
 
 
 def _friendly(names: set[str] | frozenset[str]) -> str:
@@ -197,7 +205,13 @@ def _run(text: str, file: str, start: str) -> tuple[Any, list[A.Comment], frozen
         collecting = gc.isenabled()
         gc.disable()  # the parse allocates only acyclic objects: no cycles to collect
         try:
-            result = parser.parse(text, start=start)
+            try:
+                result = _fast().parse(text, start, _COMMENTS.append)
+            except Unparsed:
+                # the fast driver found something wrong: let lark's own parser say what
+                _BUILDER.reset(file)
+                _COMMENTS.clear()
+                result = parser.parse(text, start=start)
         except UnexpectedInput as err:
             raise _convert_error(err, file, text) from None
         finally:
