@@ -23,6 +23,7 @@ from ..expressions import Value, format_value
 from .core import (
     ABORT,
     ENDED,
+    KILLED,
     OK,
     TAU,
     URGENT,
@@ -156,10 +157,21 @@ class ConcNode(Node):
         if kind == "##" and is_ended(comps[0]):
             return self._finish(comps, comps[0][1], ctx)
         if kind == "#" and ended_now:
-            status = OK if all(comps[i][1] == OK for i in ended_now) else ABORT
+            # a part ended by a kill from another context (a shared SI, KILLED) did not
+            # end "of its own accord" when another part did, in the same step; if only
+            # such parts ended, the whole was ended by that kill too
+            own = [i for i in ended_now if comps[i][1] != KILLED]
+            if not own:
+                return self._finish(comps, KILLED, ctx)
+            status = OK if all(comps[i][1] == OK for i in own) else ABORT
             return self._finish(comps, status, ctx)
         if all(is_ended(c) for c in comps):
-            status = OK if all(c[1] == OK for c in comps) else ABORT
+            if all(c[1] == OK for c in comps):
+                status = OK
+            elif ended_now and all(comps[i][1] == KILLED for i in ended_now):
+                status = KILLED  # the kill that ended the last parts ended the whole
+            else:
+                status = ABORT
             return ended(status, self._binds(comps, ctx))
         if ended_now and any(self.collapsible):
             alone = self._alone(comps)

@@ -33,6 +33,7 @@ from .lts import ABORT, OK, RUNNING
 __all__ = [
     "ABORT",
     "ENDED",
+    "KILLED",
     "LAZY",
     "OK",
     "RUNNING",
@@ -53,6 +54,11 @@ State = tuple[Any, ...]
 Binds = tuple[tuple[str, Value], ...]
 View = Mapping[str, Value]
 Step = tuple[str, State, tuple[tuple[str, Value | None], ...], int]
+
+#: an abort caused by a kill from another context (Definition 7: a shared SI killed for
+#: every context); counts as ABORT everywhere except in deciding which part of a ``#``
+#: ended "of its own accord", and never leaves the composite that sees it
+KILLED = 3
 
 #: urgency of a step: LAZY steps never block time; URGENT steps block ``tick``
 #: (maximal progress, SPEC section 4)

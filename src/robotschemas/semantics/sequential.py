@@ -16,7 +16,20 @@ from typing import Any
 from ..errors import RSRuntimeError
 from ..expressions import Value, evaluate
 from ..syntax import ast as A
-from .core import ABORT, Binds, Ctx, Node, State, Step, View, ended, is_ended, merge_binds, project
+from .core import (
+    ABORT,
+    OK,
+    Binds,
+    Ctx,
+    Node,
+    State,
+    Step,
+    View,
+    ended,
+    is_ended,
+    merge_binds,
+    project,
+)
 
 __all__ = ["InstanceNode", "SeqNode", "ZeroTimeLoop"]
 
@@ -59,8 +72,8 @@ class SeqNode(Node):
     def _handover(self, ls: State, envv: tuple[Value | None, ...], ctx: Ctx) -> list[State]:
         _, status, lbinds = ls
         kept = project(lbinds, self.keep)
-        if self.op == ":" and status == ABORT:
-            return [ended(ABORT, project(lbinds, self.needed))]
+        if self.op == ":" and status != OK:  # ABORT, or KILLED (which the whole inherits)
+            return [ended(status, project(lbinds, self.needed))]
         env = {k: v for k, v in zip(self.env_vars, envv, strict=True) if v is not None}
         if self.op == ":":
             env.update(lbinds)

@@ -26,7 +26,19 @@ from typing import Any
 
 from ..expressions import Value
 from .concurrent import ConcNode
-from .core import ABORT, Binds, Ctx, Node, State, Step, View, ended, is_ended, merge_binds, project
+from .core import (
+    KILLED,
+    Binds,
+    Ctx,
+    Node,
+    State,
+    Step,
+    View,
+    ended,
+    is_ended,
+    merge_binds,
+    project,
+)
 from .sequential import ZeroTimeLoop
 
 __all__ = ["ScopeNode", "SharedRef", "refresh"]
@@ -186,7 +198,7 @@ class ScopeNode(ConcNode):
                 if not is_ended(e[2]) and counts.get(key, 0) < e[3]:
                     with self._pushed(table, ctx):
                         binds = e[2][0].kill(e[2], ctx)
-                    table[key] = (key, e[1], ended(ABORT, binds), 0)
+                    table[key] = (key, e[1], ended(KILLED, binds), 0)
                     killed = True
             # 3. resolve references to ended SIs (in components and in shared SIs)
             resolved = False
