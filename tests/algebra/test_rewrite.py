@@ -1,0 +1,82 @@
+"""The rewriter (algebra/rewrite.py): normal forms, proofs, and soundness of each step."""
+
+from __future__ import annotations
+
+from hypothesis import HealthCheck, given, settings
+
+from robotschemas.algebra import verified
+from robotschemas.algebra.rewrite import RULES, normalize, unused_rules
+from robotschemas.equivalence import compare
+from robotschemas.errors import RSError
+from robotschemas.semantics.explore import explore_term
+from robotschemas.strategies import closed_terms
+from robotschemas.syntax import ast as A
+from robotschemas.syntax.parser import parse_program, parse_term
+from robotschemas.syntax.printer import format_term
+
+PROGRAM = "port a, b, x, y\nschema P\nschema Q\nschema R\n"
+
+
+def test_rules_use_only_laws_that_hold_under_strong_bisimilarity() -> None:
+    unused = {r.law for r, _ in unused_rules()}
+    for rule in RULES:
+        assert (verified.STRONG.get(rule.law) == "equal") == (rule.law not in unused)
+    # laws the checker refuted are listed, not used
+    assert "seq-identity-right-;" in unused
+
+
+def test_simplify_drops_identities_and_sorts_networks() -> None:
+    prog = parse_program(PROGRAM)
+    r = normalize(parse_term("(Q, (P, NULL)) : NULL"), prog)
+    assert format_term(r.term) == "(P, Q)"
+    laws = [s.law for s in r.steps]
+    assert "seq-identity-right-:" in laws and "net-identity" in laws
+    assert all(s.checked for s in r.steps)
+    text = r.proof()
+    assert text.splitlines()[0].strip() == "(Q, (P, NULL)) : NULL"
+    assert "by net-identity" in text
+
+
+def test_normal_form_is_a_fixpoint() -> None:
+    prog = parse_program(PROGRAM)
+    once = normalize(parse_term("((P ; Q) ; R, NULL)"), prog)
+    twice = normalize(once.term, prog)
+    assert twice.steps == [] and twice.term == once.term
+
+
+def _lts(text: str):  # type: ignore[no-untyped-def]
+    try:
+        exp = explore_term(PROGRAM, text, max_states=4_000)
+    except RSError:
+        return None
+    return exp.lts if exp.complete else None
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
+@given(closed_terms(max_leaves=5, ins=("a",), outs=("x", "y")))
+def test_every_rewrite_step_preserves_strong_bisimilarity(t: A.Term) -> None:
+    # the rewriter checks each step itself; here every step is checked again,
+    # independently, on a fresh exploration of the whole term before and after it
+    prog = parse_program(PROGRAM)
+    r = normalize(t, prog, max_steps=12)
+    before = format_term(t)
+    for s in r.steps:
+        a, b = _lts(before), _lts(s.term)
+        if a is not None and b is not None:
+            assert compare(a, b, "strong").equal, (s.law, before, s.term)
+        before = s.term
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
+@given(closed_terms(max_leaves=5, ins=("a",), outs=("x", "y"), networks=False))
+def test_unchecked_rules_are_sound_on_generated_terms(t: A.Term) -> None:
+    # without the semantic guard (check=False) the verified laws alone must not change
+    # a term's meaning on these terms (sequential and transcondition contexts)
+    prog = parse_program(PROGRAM)
+    r = normalize(t, prog, check=False, max_steps=12)
+    before = format_term(t)
+    for s in r.steps:
+        a, b = _lts(before), _lts(s.term)
+        if a is not None and b is not None:
+            assert compare(a, b, "strong").equal, (s.law, before, s.term)
+        before = s.term
