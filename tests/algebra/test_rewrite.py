@@ -67,16 +67,40 @@ def test_every_rewrite_step_preserves_strong_bisimilarity(t: A.Term) -> None:
         before = s.term
 
 
+def _shares(text: str) -> bool:
+    """Whether Definition 7 identifies two subterms of the term (a sharing scope)."""
+    from robotschemas.semantics.compile import Compiler
+    from robotschemas.semantics.explore import resolve_target
+
+    model, term = resolve_target(parse_program(PROGRAM), None, text)
+    compiler = Compiler(model)
+    compiler.term(term)
+    return compiler._scope_counter > 0
+
+
 @settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
 @given(closed_terms(max_leaves=5, ins=("a",), outs=("x", "y"), networks=False))
-def test_unchecked_rules_are_sound_on_generated_terms(t: A.Term) -> None:
-    # without the semantic guard (check=False) the verified laws alone must not change
-    # a term's meaning on these terms (sequential and transcondition contexts)
+def test_unchecked_rules_are_sound_where_nothing_is_shared(t: A.Term) -> None:
+    # without the semantic guard (check=False) the verified laws alone must not change a
+    # term's meaning, as long as Definition 7 identifies nothing: sharing makes identity
+    # context-sensitive (e.g. `(INF : X, Y # INF)` shares INF, and rewriting `Y # INF` to
+    # `Y` changes the whole), which is why the rewriter checks every step by default
     prog = parse_program(PROGRAM)
     r = normalize(t, prog, check=False, max_steps=12)
     before = format_term(t)
     for s in r.steps:
-        a, b = _lts(before), _lts(s.term)
-        if a is not None and b is not None:
-            assert compare(a, b, "strong").equal, (s.law, before, s.term)
+        if not (_shares(before) or _shares(s.term)):
+            a, b = _lts(before), _lts(s.term)
+            if a is not None and b is not None:
+                assert compare(a, b, "strong").equal, (s.law, before, s.term)
         before = s.term
+
+
+def test_the_guard_refuses_a_rewrite_that_sharing_makes_wrong() -> None:
+    prog = parse_program(PROGRAM)
+    t = parse_term("(INF : OUT[x, 0], DELAY[1], OUT[y, 0] # INF)")
+    unchecked = normalize(t, prog, check=False)
+    assert any(s.law == "bi-identity" for s in unchecked.steps)
+    checked = normalize(t, prog)
+    assert not any(s.law == "bi-identity" for s in checked.steps)
+    assert any("bi-identity" in note for note in checked.skipped)

@@ -20,7 +20,7 @@ Examples
 >>> result = normalize(parse_term("(B, (A, NULL)) ; NULL"), prog)
 >>> from ..syntax.printer import format_term
 >>> format_term(result.term), [s.law for s in result.steps][:2]
-('(A, B) ; NULL', ['net-identity', 'net-assoc'])
+('(A, B) ; NULL', ['net-identity', 'net-comm'])
 """
 
 from __future__ import annotations
