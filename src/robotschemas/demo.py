@@ -3,9 +3,9 @@
 1. the paper transcribed (``examples/paper.rs``) is checked and summarised;
 2. the examples made closed (``examples/closed.rs``) are explored and analysed, and one
    LTS is drawn;
-3. the paper's algebraic laws are checked against the semantics (a quick pass), and one
-   claimed equation is shown to fail with a replayed witness, explained in words;
-4. the plans of ``examples/robots`` run on the kernel in virtual time (when present).
+3. the plans of ``examples/robots`` run on the kernel in virtual time;
+4. the paper's algebraic laws are checked against the semantics (a quick pass), and one
+   claimed equation is shown to fail with a replayed witness, explained in words.
 
 Run with ``python -m robotschemas.demo [OUTDIR]`` (default ``out/``).
 """
@@ -124,7 +124,7 @@ def _ticks_before_writes(exp) -> set[int]:  # type: ignore[no-untyped-def]
 
 
 def algebra(console: Console) -> None:
-    console.rule("[bold]3. The paper's algebra, checked (quick pass; rs laws for the "
+    console.rule("[bold]4. The paper's algebra, checked (quick pass; rs laws for the "
                  "full family)")
     began = time.perf_counter()
     explorer = _Explorer(True, 2_000)
@@ -175,7 +175,7 @@ def kernel(console: Console, out: str) -> None:
     run = getattr(kdemo, "run_examples", None)
     if run is None:
         return
-    console.rule("[bold]4. Plans running on the kernel (virtual time)")
+    console.rule("[bold]3. Plans running on the kernel (virtual time)")
     began = time.perf_counter()
     rows = run(os.path.join(out, "robots"), formats=("svg",))
     table = Table()
@@ -196,8 +196,8 @@ def main(argv: list[str] | None = None) -> int:
     began = time.perf_counter()
     paper(console, examples)
     analysis(console, examples, out)
-    algebra(console)
     kernel(console, out)
+    algebra(console)
     console.rule(f"done in {time.perf_counter() - began:.0f} s; pictures in {out}/")
     return 0
 
