@@ -92,6 +92,7 @@ class Compiler:
         #: whether some state can hold ever more instances (``::``, or recursion through
         #: a concurrent composition): only then is the live-instance bound checked
         self.may_grow = False
+        self._recursive = _recursive_definitions(model)
         self.uses_exists = False
         self.tracked: set[str] = set()
         dynamic = False
@@ -295,10 +296,9 @@ class Compiler:
                         finally:
                             self._compiling.discard(key_id)
                         fvs[key_id] = tuple(sorted(free_vars(key_term)))
-            if any(isinstance(s, A.Instance) and self.model.schemas.get(s.name) is not None
-                   and self.model.schemas[s.name].body is not None
+            if any(isinstance(s, A.Instance) and s.name in self._recursive
                    for c in comps for s in A.subterms(c)):
-                self.may_grow = True  # a definition inside may recurse through here
+                self.may_grow = True  # a recursion through a concurrent composition
         finally:
             if scope is not None:
                 self._scopes.pop()
@@ -443,6 +443,39 @@ class Compiler:
                              needed, tuple(rename.get(p, p) for p in iface.ins),
                              tuple(rename.get(p, p) for p in iface.outs))
         return None
+
+
+def _recursive_definitions(model: Model) -> frozenset[str]:
+    """Definitions that can reach themselves through instances in their bodies."""
+    refs: dict[str, set[str]] = {}
+    for name, info in model.schemas.items():
+        body = info.body
+        if body is not None:
+            refs[name] = {s.name for s in A.subterms(body)
+                          if isinstance(s, A.Instance) and s.name in model.schemas}
+    out: set[str] = set()
+    for start in refs:
+        seen: set[str] = set()
+        stack = list(refs[start])
+        while stack:
+            n = stack.pop()
+            if n == start:
+                out.add(start)
+                break
+            if n in seen or n not in refs:
+                continue
+            seen.add(n)
+            stack.extend(refs[n])
+    # anything that can reach a recursive definition may unfold it
+    reaching = set(out)
+    changed = True
+    while changed:
+        changed = False
+        for name, targets in refs.items():
+            if name not in reaching and targets & reaching:
+                reaching.add(name)
+                changed = True
+    return frozenset(reaching)
 
 
 def share_key(t: A.Term) -> A.Term:

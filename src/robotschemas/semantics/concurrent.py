@@ -120,6 +120,7 @@ class ConcNode(Node):
         self.port_maps: list[list[tuple[str, bool, Any]]] = [
             [(p, m[0] == "own", m[1]) for p, m in pm.items()] for pm in port_maps
         ]
+        self._tick_cache: dict[State, list[State]] = {}  # only timed states are ticked
         self.where: list[dict[str, tuple[bool, Any]]] = [
             {p: (own, ref) for p, own, ref in pm} for pm in self.port_maps]
         self._cache: dict[object, list[tuple[str, State, tuple[tuple[int, Value | None], ...],
@@ -327,6 +328,19 @@ class ConcNode(Node):
 
     # -------------------------------------------------------------------- time
     def tick(self, st: State, ctx: Ctx) -> list[State]:
+        cacheable = not ctx.alive and not ctx.shared
+        if cacheable:
+            hit = self._tick_cache.get(st)
+            if hit is not None:
+                return hit
+        result = self._tick(st, ctx)
+        if cacheable:
+            if len(self._tick_cache) > 200_000:
+                self._tick_cache.clear()
+            self._tick_cache[st] = result
+        return result
+
+    def _tick(self, st: State, ctx: Ctx) -> list[State]:
         _, comps, slots = st
         were = frozenset(i for i, c in enumerate(comps) if is_ended(c))
         options: list[tuple[State, ...]] = [()]

@@ -158,6 +158,9 @@ def explore(
 
     count = 0
 
+    index_get, labels_get = index.get, labels.get
+    src_append, lab_append, dst_append = src.append, lab.append, dst.append
+
     def bfs() -> None:
         nonlocal complete, reason, count
         while queue:
@@ -197,28 +200,42 @@ def explore(
                 reason = "a state is nested too deeply to expand (an unbounded recursion)"
                 frontier.add(s)
                 continue
+            moves: list[tuple[str, RootState]] = []
+            push = moves.append
             for label, ns, eff, _ in steps:
                 if eff:
                     ls = list(slots)
                     for p, v in eff:
                         ls[port_index[p]] = v
-                    add(s, label, (ns, tuple(ls)))
+                    push((label, (ns, tuple(ls))))
                 else:
-                    add(s, label, (ns, slots))
+                    push((label, (ns, slots)))
             for i in range(nin):
                 if slots[i] is None:
                     for v, text in zip(domains[i], write_labels[i], strict=True):
                         ls = list(slots)
                         ls[i] = v
-                        add(s, text, (ts, tuple(ls)))
+                        push((text, (ts, tuple(ls))))
             for j in range(nin, len(ports)):
                 v = slots[j]
                 if v is not None:
                     ls = list(slots)
                     ls[j] = None
-                    add(s, read_label(j, v), (ts, tuple(ls)))
+                    push((read_label(j, v), (ts, tuple(ls))))
             for ns in ticks:
-                add(s, TICK, (ns, slots))
+                push((TICK, (ns, slots)))
+            # the common case of add(), inline: one call less per transition
+            for label, target in moves:
+                t = index_get(target)
+                if t is None:
+                    add(s, label, target)
+                    continue
+                a = labels_get(label)
+                if a is None:
+                    a = labels[label] = len(labels)
+                src_append(s)
+                lab_append(a)
+                dst_append(t)
             count += 1
             if progress is not None and count % 5000 == 0:
                 progress(len(states), len(src), len(queue))
