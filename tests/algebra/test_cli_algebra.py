@@ -76,4 +76,4 @@ def test_simplify_json(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "simplify", PAPER, "-e", "(B, (A, NULL))", "--json")
     data = json.loads(out)
     assert code == 0 and data["normal_form"] == "(A, B)"
-    assert [s["law"] for s in data["steps"]][0] == "net-identity"
+    assert next(s["law"] for s in data["steps"]) == "net-identity"

@@ -46,7 +46,7 @@ def test_normal_form_is_a_fixpoint() -> None:
 
 def _lts(text: str):  # type: ignore[no-untyped-def]
     try:
-        exp = explore_term(PROGRAM, text, max_states=4_000)
+        exp = explore_term(PROGRAM, text, max_states=4_000, max_transitions=80_000)
     except RSError:
         return None
     return exp.lts if exp.complete else None
@@ -58,7 +58,7 @@ def test_every_rewrite_step_preserves_strong_bisimilarity(t: A.Term) -> None:
     # the rewriter checks each step itself; here every step is checked again,
     # independently, on a fresh exploration of the whole term before and after it
     prog = parse_program(PROGRAM)
-    r = normalize(t, prog, max_steps=12)
+    r = normalize(t, prog, max_steps=12, max_states=4_000)
     before = format_term(t)
     for s in r.steps:
         a, b = _lts(before), _lts(s.term)

@@ -183,7 +183,7 @@ class _Checker:
             model, term = resolve_target(self.program, None, format_term(t))
             compiler = Compiler(model)
             exp = explore(compiler.term(term), model, max_states=self.max_states,
-                          compiler=compiler)
+                          max_transitions=20 * self.max_states, compiler=compiler)
         except RSError:
             return None
         return exp.lts if exp.complete else None

@@ -21,6 +21,7 @@ from ..errors import RSRuntimeError
 from ..expressions import Value, evaluate, format_value
 from ..syntax import ast as A
 from ._core import ABORT, EMPTY, OK, Binds, Proc, Slot
+from ._fastexpr import Compiled, compile_expr
 from ._operators import instance_label
 
 __all__ = ["AutoProc", "AutoProgram"]
@@ -29,13 +30,17 @@ __all__ = ["AutoProc", "AutoProgram"]
 @dataclass(frozen=True)
 class _Trans:
     params: tuple[str, ...]
-    guard: A.Expr | None
-    reads: tuple[tuple[str, str | None, A.Expr | None], ...]
-    writes: tuple[tuple[str, A.Expr], ...]
-    sets: tuple[tuple[int, A.Expr], ...]
+    guard: Compiled | None
+    reads: tuple[tuple[str, str | None, Compiled | None], ...]
+    writes: tuple[tuple[str, Compiled], ...]
+    sets: tuple[tuple[int, Compiled], ...]
     target: str
-    target_args: tuple[A.Expr, ...]
+    target_args: tuple[Compiled, ...]
     tick: bool
+
+
+def _c(e: A.Expr | None) -> Compiled | None:
+    return compile_expr(e) if e is not None else None
 
 
 class AutoProgram:
@@ -61,12 +66,14 @@ class AutoProgram:
             else:
                 acts = item.actions
                 self.trans.setdefault(item.source.name, []).append(_Trans(
-                    item.source.params, item.guard,
-                    tuple((a.port, a.var, a.value) for a in acts if isinstance(a, A.ReadAction)),
-                    tuple((a.port, a.value) for a in acts if isinstance(a, A.WriteAction)),
-                    tuple((index[a.name], a.value) for a in acts
+                    item.source.params, _c(item.guard),
+                    tuple((a.port, a.var, _c(a.value)) for a in acts
+                          if isinstance(a, A.ReadAction)),
+                    tuple((a.port, compile_expr(a.value)) for a in acts
+                          if isinstance(a, A.WriteAction)),
+                    tuple((index[a.name], compile_expr(a.value)) for a in acts
                           if isinstance(a, A.SetAction) and a.name in index),
-                    item.target.name, item.target.args,
+                    item.target.name, tuple(compile_expr(a) for a in item.target.args),
                     any(isinstance(a, A.TickAction) for a in acts)))
         self.ticking = {s for s, ts in self.trans.items() if any(t.tick for t in ts)}
 
@@ -91,8 +98,8 @@ class AutoProc(Proc):
         self.args: tuple[Value, ...] = ()
         self.penv: dict[str, Value] | None = None
         try:
-            params = {p: evaluate(a, self.env) for p, a in zip(bp.params, bp.args,
-                                                                strict=True)}
+            env = self.env
+            params = {p: fn(env) for p, fn in bp.arg_fns}
         except RSRuntimeError as e:
             k.record_create(self, bp.schema, bp.text, bp.site)
             k.record_error(self, e.message)
@@ -145,7 +152,7 @@ class AutoProc(Proc):
     def _env(self, t: _Trans) -> dict[str, Value] | None:
         if len(t.params) != len(self.args):
             return None
-        env = dict(self.penv)
+        env = dict(self.penv or {})
         env.update(zip(t.params, self.args, strict=True))
         return env
 
@@ -158,14 +165,14 @@ class AutoProc(Proc):
         effects: list[tuple[str, Value | None]] = []
         sets: list[tuple[int, Value]] = []
         try:
-            if t.guard is not None and evaluate(t.guard, env) is not True:
+            if t.guard is not None and t.guard(env) is not True:
                 return None
             if ports is not None:
                 for port, var, lit in t.reads:
                     v = ports[port].value
                     if v is EMPTY:
                         return None
-                    if lit is not None and evaluate(lit, env) != v:
+                    if lit is not None and lit(env) != v:
                         return None
                     if var is not None:
                         env[var] = v
@@ -174,10 +181,10 @@ class AutoProc(Proc):
                     if ports[port].value is not EMPTY:
                         return None
                 for port, e in t.writes:
-                    effects.append((port, evaluate(e, env)))
+                    effects.append((port, e(env)))
             for i, e in t.sets:
-                sets.append((i, evaluate(e, env)))
-            args = tuple(evaluate(a, env) for a in t.target_args)
+                sets.append((i, e(env)))
+            args = tuple(a(env) for a in t.target_args)
         except RSRuntimeError as err:
             return (err.message, (), [], effects, True)
         return (t.target, args, sets, effects, False)

@@ -68,6 +68,7 @@ class _KernelSelector(selectors.BaseSelector):
     def __init__(self) -> None:
         self.real = selectors.DefaultSelector()
         self.clock: Clock | None = None
+        self.vloop: VirtualEventLoop | None = None  # set for virtual time
 
     def register(self, fileobj: Any, events: int, data: Any = None) -> selectors.SelectorKey:
         return self.real.register(fileobj, events, data)
@@ -90,7 +91,15 @@ class _KernelSelector(selectors.BaseSelector):
     def select(self, timeout: float | None = None) -> list[tuple[selectors.SelectorKey, int]]:
         clock = self.clock
         if clock is None or clock.host is None:
-            return self.real.select(timeout)
+            vloop = self.vloop
+            if vloop is None or timeout is None:
+                return self.real.select(timeout)
+            events = self.real.select(0)
+            if not events and timeout:  # no kernel: just jump to the next timer
+                target = vloop.next_timer()
+                vloop.vtime = max(vloop.vtime, target if target is not None
+                                  else vloop.vtime + timeout)
+            return events
         if clock.virtual:
             events = self.real.select(0)
             if not events and timeout != 0:
@@ -118,7 +127,7 @@ class VirtualEventLoop(asyncio.SelectorEventLoop):
         self._kernel_selector = selector
         self.vtime = 0.0
         self.clock: Clock | None = None
-        selector.clock = None
+        selector.vloop = self
 
     def time(self) -> float:
         return self.vtime
@@ -233,9 +242,7 @@ class Clock:
         target = loop.next_timer()
         if target is None or target < loop.vtime:
             target = loop.vtime + timeout
-        nearest = round(target)
-        if abs(target - nearest) < 1e-9:
-            target = float(nearest)
+        target = round(target, 9)  # no drift from adding up decimal sleeps
         if self.until is not None and target > self.until:
             loop.vtime = max(loop.vtime, self.until)
             if self.host is not None:

@@ -35,6 +35,7 @@ if TYPE_CHECKING:
 __all__ = [
     "ABORT",
     "EMPTY",
+    "KILLED",
     "OK",
     "RUNNING",
     "STATUS_TEXT",
@@ -46,7 +47,11 @@ __all__ = [
 ]
 
 RUNNING, OK, ABORT = 0, 1, 2
-STATUS_TEXT = ("running", "ok", "abort")
+#: an abort caused by a kill from another context (a shared SI killed for every
+#: context): it is an abort, except that a ``#`` does not count it as a part ending "of
+#: its own accord" (the analyser's ``semantics.core.KILLED``)
+KILLED = 3
+STATUS_TEXT = ("running", "ok", "abort", "abort")
 
 Binds = dict[str, Value]
 
@@ -142,6 +147,10 @@ class Proc(Watcher):
 
     def children_ended(self, children: list[Proc]) -> None:
         """Some children ended by themselves in the step being settled."""
+
+    def child_ended(self, child: Proc) -> None:
+        """One child ended by itself (the common case of :meth:`children_ended`)."""
+        self.children_ended([child])
 
     def current_binds(self) -> Binds:
         """The bindings set so far (what a kill keeps)."""

@@ -19,6 +19,7 @@ no further step), and the run does not return before every task has finished.
 from __future__ import annotations
 
 import asyncio
+import gc
 import random
 import traceback
 from collections import deque
@@ -110,6 +111,9 @@ class Kernel:
         self.max_events = max_events
         self.jobs: deque[Watcher] = deque()
         self.pending: list[Proc] = []
+        self.dirty: list[Any] = []  # Definition 7 scopes to normalise
+        self.touched: list[Any] = []  # scopes whose reference counts the step changed
+        self.deferred: list[Any] = []  # `#` decisions waiting for the scopes to settle
         self.trace: list[tuple[Any, ...]] = []
         self.outputs: list[tuple[str, Value, float]] = []
         self.errors: list[tuple[int, str]] = []
@@ -128,6 +132,7 @@ class Kernel:
         self.envs: list[EnvironmentContext] = []
         self.live_tasks: set[asyncio.Task[Any]] = set()
         self.tasks_created = 0
+        self.task_ends: dict[str, float] = {}  # task name -> when it finished
         self.world: Any = None
         self.top: dict[str, Slot] = {}
         self._victims: list[list[int]] = []
@@ -140,14 +145,18 @@ class Kernel:
         loop, selector = make_loop(not self.realtime)
         self.loop = loop
         self.clock = Clock(loop, selector, not self.realtime, self.time_scale, self.until)
-        self.now = self.clock.now
+        # virtual time is exact at every event (ticks are processed as time jumps)
+        self.now = loop.time if not self.realtime else self.clock.now
         self.clock.jumped = self._time_moved
+        thresholds = gc.get_threshold()
+        gc.set_threshold(max(thresholds[0], 20_000), *thresholds[1:])  # few, long-lived
         try:
             loop.run_until_complete(self._main())
         except RuntimeError:
             if not self.hung:
                 raise
         finally:
+            gc.set_threshold(*thresholds)
             for task in list(self.live_tasks):
                 task.cancel()
             try:
@@ -181,10 +190,9 @@ class Kernel:
                                                  self.on_until))
             cx = Ctx(self, False, XScope(self), {}, None)
             self.root = spawn(plan.root, self, self.top, dict(self.base_env), cx)
+            self.settle()
             if self.root.status:
                 self._finish_run(STATUS_TEXT[self.root.status])
-            else:
-                self.settle()
             if not self.finished:
                 for port, value, t in self.inputs:
                     if t <= 0:
@@ -215,13 +223,21 @@ class Kernel:
         task = self.tg.create_task(coro, name=name)
         self.tasks_created += 1
         self.live_tasks.add(task)
-        task.add_done_callback(self.live_tasks.discard)
+        task.add_done_callback(self._task_done)
         return task
+
+    def _task_done(self, task: asyncio.Task[Any]) -> None:
+        self.live_tasks.discard(task)
+        self.task_ends[task.get_name()] = self.loop.time() if not self.realtime \
+            else self.clock.now()
 
     # --------------------------------------------------------------- ending
     def children_ended(self, children: list[Proc]) -> None:
         """The root ended by itself: the run is over."""
         self._finish_run(STATUS_TEXT[children[0].status])
+
+    def child_ended(self, child: Proc) -> None:
+        self._finish_run(STATUS_TEXT[child.status])
 
     def _finish_run(self, status: str, reason: str = "") -> None:
         if self.finished:
@@ -264,7 +280,7 @@ class Kernel:
         self.steps_mark = self.steps
         for e in effects:
             e.on_tick(k)
-        if self.pending:
+        if self.pending or self.dirty:
             self.settle()
 
     # ------------------------------------------------------------ stepping
@@ -295,7 +311,7 @@ class Kernel:
             w = jobs.popleft()
             w.queued = False
             w.step()
-            if pending:
+            if pending or self.dirty:
                 self.settle()
             if self.steps - self.steps_mark > limit:
                 self._overrun()
@@ -305,7 +321,7 @@ class Kernel:
 
     def after_step(self) -> None:
         """Settle after a step taken outside the queue (by a Python task)."""
-        if self.pending:
+        if self.pending or self.dirty:
             self.settle()
         if self.steps - self.steps_mark > self.max_instant_steps:
             self._overrun()
@@ -316,11 +332,28 @@ class Kernel:
                          "without time passing")
 
     def settle(self) -> None:
+        """Hand every process that ended in this step to its composite (deepest first,
+        grouped), normalise the Definition 7 scopes the step touched, and take the ``#``
+        decisions that waited for them."""
         pending = self.pending
-        while pending:
+        dirty = self.dirty
+        deferred = self.deferred
+        while pending or dirty or deferred:
+            if dirty:
+                scope = max(dirty, key=_depth)
+                if not pending or scope.depth >= max(p.depth for p in pending):
+                    dirty.remove(scope)
+                    scope.normalise()
+                    continue
+            elif deferred:
+                d = max(deferred, key=_depth)
+                if not pending or d.depth >= max(p.depth for p in pending):
+                    deferred.remove(d)
+                    d.resettle()
+                    continue
             if len(pending) == 1:
                 p = pending.pop()
-                p.parent.children_ended([p])
+                p.parent.child_ended(p)
                 continue
             deepest = max(p.depth for p in pending)
             group = [p for p in pending if p.depth == deepest]
@@ -334,6 +367,10 @@ class Kernel:
                     entry[1].append(p)
             for parent, children in parents.values():
                 parent.children_ended(children)
+        if self.touched:
+            for scope in self.touched:
+                scope.commit()
+            self.touched.clear()
         if self.max_events is not None and len(self.trace) > self.max_events \
                 and not self.finished:
             self._finish_run("running", f"event limit: more than {self.max_events} events")
@@ -435,6 +472,10 @@ class Kernel:
                 out.append({"id": 0, "name": "environment",
                             "waits_for": f"room on input {port} (to write {v!r})"})
         return out
+
+
+def _depth(p: Any) -> int:
+    return int(p.depth)
 
 
 def describe(p: Proc) -> str:

@@ -15,7 +15,7 @@ import math
 from typing import TYPE_CHECKING
 
 from ..errors import RSRuntimeError
-from ..expressions import evaluate, format_value
+from ..expressions import format_value
 from ._core import ABORT, EMPTY, OK, Proc, Slot
 
 if TYPE_CHECKING:
@@ -119,7 +119,7 @@ class OutProc(Proc):
         slot = self.ports[bp.port]
         self.slot = slot
         try:
-            v = evaluate(bp.expr, self.env)
+            v = bp.fn(self.env)
         except RSRuntimeError as e:
             k.record_create(self, "OUT", bp.text, bp.site)
             k.record_error(self, e.message)
@@ -155,7 +155,7 @@ class DelayProc(Proc):
         bp = self.bp
         self.due = 0
         try:
-            t = evaluate(bp.expr, self.env)
+            t = bp.fn(self.env)
         except RSRuntimeError as e:
             k.record_create(self, "DELAY", bp.text, bp.site)
             k.record_error(self, e.message)

@@ -19,8 +19,8 @@ from __future__ import annotations
 from typing import Any
 
 from ..errors import RSRuntimeError
-from ..expressions import Value, evaluate, format_value
-from ._core import ABORT, EMPTY, OK, Binds, Ctx, Proc, Slot, Watcher, merge
+from ..expressions import Value, format_value
+from ._core import ABORT, EMPTY, KILLED, OK, Binds, Ctx, Proc, Slot, Watcher, merge
 from ._leaves import XScope
 
 __all__ = ["AsyncLoopProc", "ConcProc", "InstanceProc", "SeqProc", "SyncLoopProc",
@@ -58,8 +58,8 @@ class SeqProc(Proc):
         lb = c.binds
         env = self.env
         if self.bp.op == ":":
-            if c.status == ABORT:
-                self.end(ABORT, dict(lb))
+            if c.status != OK:  # ABORT, or KILLED (which the whole inherits)
+                self.end(c.status, dict(lb))
                 return
             if lb:
                 env = {**env, **lb}
@@ -71,10 +71,10 @@ class SeqProc(Proc):
             self.end(r.status, merge(lb, r.binds))
 
     def children_ended(self, children: list[Proc]) -> None:
-        if self.status:
-            return
-        c = children[0]
-        if c is not self.cur:
+        self.child_ended(children[0])
+
+    def child_ended(self, c: Proc) -> None:
+        if self.status or c is not self.cur:
             return
         if self.phase == 0:
             self._handover(c)
@@ -148,31 +148,39 @@ class SyncLoopProc(_Loop):
 
     def _after_p(self, p: Proc) -> bool:
         """After P ended: True when the loop goes on at once (Q ended at once)."""
-        self.acc = merge(self.acc, p.binds)
-        if p.status == ABORT:
-            self.end(ABORT, self.acc)
+        binds = p.binds
+        if binds:
+            self.acc.update(binds)
+        if p.status != OK:
+            self.end(p.status, self.acc)
             return False
-        if p.binds:
-            self.envi = {**self.envi, **p.binds}
+        if binds:
+            # no process that can still read it holds the loop's own environment (the
+            # previous P and Q have ended), so it is updated in place after the first copy
+            if self.envi is self.env:
+                self.envi = {**self.env, **binds}
+            else:
+                self.envi.update(binds)
         q = spawn(self.bp.right, self, self.ports, self.envi, self.cx)
         self.cur = q
         self.phase = 1
         if not q.status:
             return False
-        self.acc = merge(self.acc, q.binds)
+        if q.binds:
+            self.acc.update(q.binds)
         return True
 
     def children_ended(self, children: list[Proc]) -> None:
-        if self.status:
-            return
-        c = children[0]
-        if c is not self.cur:
+        self.child_ended(children[0])
+
+    def child_ended(self, c: Proc) -> None:
+        if self.status or c is not self.cur:
             return
         if self.phase == 0:
             if not self._after_p(c):
                 return
-        else:
-            self.acc = merge(self.acc, c.binds)
+        elif c.binds:
+            self.acc.update(c.binds)
         self._run_p()
 
     def current_binds(self) -> Binds:
@@ -190,19 +198,21 @@ class SyncLoopProc(_Loop):
 class AsyncLoopProc(_Loop):
     """``P :: Q`` = ``P : (Q, P :: Q)``: every success of P starts a fresh Q and P."""
 
-    __slots__ = ("p_aborted", "qs")
+    __slots__ = ("p_aborted", "p_status", "qs")
 
     def start(self) -> None:
         self._begin()
         self.qs: dict[Proc, None] = {}
         self.p_aborted = False
+        self.p_status = ABORT
         self._run_p()
 
     def _after_p(self, p: Proc) -> bool:
         self.acc = merge(self.acc, p.binds)
-        if p.status == ABORT:
+        if p.status != OK:
             self.p_aborted = True
-            self._maybe_end()
+            self.p_status = p.status
+            self._maybe_end(p.status)
             return False
         if p.binds:
             self.envi = {**self.envi, **p.binds}
@@ -213,9 +223,11 @@ class AsyncLoopProc(_Loop):
             self.qs[q] = None
         return True
 
-    def _maybe_end(self) -> None:
+    def _maybe_end(self, last: int) -> None:
+        """End once P has aborted and every Q has ended: as the nested networks of
+        ``P : (Q, P :: Q)`` do, KILLED only if what ended last was killed so."""
         if self.p_aborted and not self.qs:
-            self.end(ABORT, self.acc)
+            self.end(KILLED if last == KILLED else ABORT, self.acc)
 
     def children_ended(self, children: list[Proc]) -> None:
         if self.status:
@@ -232,7 +244,8 @@ class AsyncLoopProc(_Loop):
         if restart:
             self._run_p()
         else:
-            self._maybe_end()
+            killed = all(c.status == KILLED for c in children)
+            self._maybe_end(KILLED if killed else ABORT)
 
     def current_binds(self) -> Binds:
         out = dict(self.acc)
@@ -284,12 +297,13 @@ class Transfer(Watcher):
 class ConcProc(Proc):
     """A network, assemblage, ``##`` or ``#`` (``bp.kind``: net, asm, ##, #)."""
 
-    __slots__ = ("comps", "slots", "transfers")
+    __slots__ = ("comps", "deferred", "slots", "transfers")
 
     def start(self) -> None:
         bp = self.bp
         cx = self.cx
         k = cx.k
+        self.deferred: list[Proc] | None = None
         slots = [Slot(n) for n in bp.slot_names]
         self.slots = slots
         inner = cx
@@ -329,12 +343,46 @@ class ConcProc(Proc):
                 self._finish(comps[0].status)
                 return
         elif kind == "#" and ended_now:
-            self._finish(OK if all(c.status == OK for c in ended_now) else ABORT)
+            if self._sharing_unsettled():
+                # a shared SI may still end other parts in this same step: decide when
+                # the enclosing scopes have normalised (the analyser decides after them)
+                if self.deferred is None:
+                    self.deferred = []
+                    self.cx.k.deferred.append(self)
+                self.deferred.extend(ended_now)
+                return
+            # a part killed from another context (KILLED) did not end of its own accord;
+            # if only such parts ended, that kill ended the whole too
+            own = [c for c in ended_now if c.status != KILLED]
+            if not own:
+                self._finish(KILLED)
+            else:
+                self._finish(OK if all(c.status == OK for c in own) else ABORT)
             return
         for c in comps:
             if not c.status:
                 return
-        self._finish(OK if all(c.status == OK for c in comps) else ABORT)
+        if all(c.status == OK for c in comps):
+            self._finish(OK)
+        elif ended_now and all(c.status == KILLED for c in ended_now):
+            self._finish(KILLED)  # the kill that ended the last parts ended the whole
+        else:
+            self._finish(ABORT)
+
+    def _sharing_unsettled(self) -> bool:
+        """Is a Definition 7 scope that holds this process still to be normalised?"""
+        dirty = self.cx.k.dirty
+        if not dirty:
+            return False
+        if self in dirty:
+            return True
+        return any(scope in dirty for scope, _ in self.cx.shares.values())
+
+    def resettle(self) -> None:
+        """Take the decision deferred by :meth:`_settle`, once the scopes have settled."""
+        ended, self.deferred = self.deferred or [], None
+        if not self.status:
+            self._settle(ended)
 
     def _finish(self, status: int) -> None:
         """End with ``status``, killing every component still running."""
@@ -353,6 +401,9 @@ class ConcProc(Proc):
         return {}
 
     def children_ended(self, children: list[Proc]) -> None:
+        if self.deferred is not None:  # same step as the deferred ends
+            children = self.deferred + children
+            self.deferred = []
         if not self.status:
             self._settle(children)
 
@@ -388,8 +439,8 @@ class InstanceProc(Proc):
         bp = self.bp
         k = self.cx.k
         try:
-            params = {p: evaluate(a, self.env) for p, a in zip(bp.params, bp.args,
-                                                                strict=True)}
+            env = self.env
+            params = {p: fn(env) for p, fn in bp.arg_fns}
         except RSRuntimeError as e:
             k.record_create(self, bp.schema, bp.text, bp.site)
             k.record_error(self, e.message)
@@ -421,6 +472,10 @@ class InstanceProc(Proc):
         return {local: binds[d] for d, local in self.bp.result_map if d in binds}
 
     def children_ended(self, children: list[Proc]) -> None:
+        if not self.status:
+            self.end(self.body.status, self._map(self.body.binds))
+
+    def child_ended(self, child: Proc) -> None:
         if not self.status:
             self.end(self.body.status, self._map(self.body.binds))
 

@@ -22,13 +22,14 @@ from typing import Any
 
 from ..errors import Diagnostic, RSStaticError
 from ..expressions import Value
-from ..semantics.compile import canonical_results, free_vars, share_key
+from ..semantics.compile import canonical_results, free_vars, share_key, shared_occurrences
 from ..syntax import ast as A
 from ..syntax.check import bound_names
 from ..syntax.interface import Interface, concurrent_parts, is_concurrent, term_interface, wire
 from ..syntax.model import Model
 from ..syntax.printer import format_term
 from . import _automaton, _leaves, _operators, _python, _sharing
+from ._fastexpr import Compiled, compile_expr
 from .api import SchemaImpl
 
 __all__ = ["BP", "ConcBP", "InstBP", "LeafBP", "LoopBP", "Plan", "RefBP", "SeqBP",
@@ -43,13 +44,14 @@ class BP:
 
 
 class LeafBP(BP):
-    __slots__ = ("cls", "expr", "name", "port", "site", "target", "text", "var")
+    __slots__ = ("cls", "expr", "fn", "name", "port", "site", "target", "text", "var")
 
     def __init__(self, cls: type, name: str, text: str, site: int, port: str = "",
                  var: str | None = None, expr: A.Expr | None = None,
                  target: A.Var | None = None) -> None:
         self.cls, self.name, self.text, self.site = cls, name, text, site
         self.port, self.var, self.expr, self.target = port, var, expr, target
+        self.fn: Compiled | None = compile_expr(expr) if expr is not None else None
 
 
 class SeqBP(BP):
@@ -90,8 +92,8 @@ class ConcBP(BP):
 class InstBP(BP):
     """An instance of a named schema: defined (a body), automaton or Python."""
 
-    __slots__ = ("args", "auto", "bodies", "cls", "impl", "kind", "params", "port_map",
-                 "result_map", "schema", "site", "text")
+    __slots__ = ("arg_fns", "args", "auto", "bodies", "cls", "impl", "kind", "params",
+                 "port_map", "result_map", "schema", "site", "text")
 
     def __init__(self, cls: type, schema: str, kind: str, params: tuple[str, ...],
                  args: tuple[A.Expr, ...], port_map: tuple[tuple[str, str], ...],
@@ -101,6 +103,7 @@ class InstBP(BP):
         self.cls, self.schema, self.kind, self.params, self.args = cls, schema, kind, params, args
         self.port_map, self.result_map, self.text, self.site = port_map, result_map, text, site
         self.bodies, self.impl, self.auto = bodies, impl, auto
+        self.arg_fns = tuple(zip(params, (compile_expr(a) for a in args), strict=True))
 
     @property
     def body(self) -> BP:
@@ -328,29 +331,10 @@ class _Compiler:
     def _open_scope(self, comps: list[A.Term], ifaces: list[Interface]
                     ) -> dict[int, A.Term] | None:
         """The analyser's ``_open_scope``: shared subterms of a new scope, pushed."""
-        flat: list[tuple[int, A.Term]] = []
-
-        def flatten(t: A.Term, direct: int) -> None:
-            if is_concurrent(t):
-                for c in concurrent_parts(t)[0]:
-                    flatten(c, direct)
-            else:
-                flat.append((direct, t))
-
-        for d, c in enumerate(comps):
-            flatten(c, d)
         outer: set[A.Term] = set()
-        for _, by_key in self._scopes:
-            outer.update(by_key)
-        seen_in: dict[A.Term, set[int]] = {}
-        occurrences: dict[A.Term, list[tuple[int, A.Term]]] = {}
-        for fi, (d, c) in enumerate(flat):
-            for s in A.subterms(c):
-                k = share_key(s)
-                if k in outer:
-                    continue
-                seen_in.setdefault(k, set()).add(fi)
-                occurrences.setdefault(k, []).append((d, s))
+        for _, shared_keys in self._scopes:
+            outer.update(shared_keys)
+        seen_in, occurrences = shared_occurrences(comps, outer)
         keys: dict[int, A.Term] = {}
         by_key: dict[A.Term, int] = {}
         for k, members in seen_in.items():

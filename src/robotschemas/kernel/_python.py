@@ -20,7 +20,7 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 from ..errors import RSError, RSRuntimeError
-from ..expressions import Value, evaluate
+from ..expressions import Value
 from ._core import ABORT, EMPTY, OK, Binds, Proc, Slot, Watcher
 from ._leaves import pointer
 from ._operators import instance_label
@@ -117,7 +117,12 @@ class _Base:
     async def sleep(self, duration: float) -> None:
         """Let ``duration`` time units pass (virtual or scaled wall time)."""
         self._check()
-        await asyncio.sleep(max(0.0, float(duration)) * self.k.clock.scale)
+        clock = self.k.clock
+        d = max(0.0, float(duration))
+        if clock.virtual:
+            now = clock.raw()
+            d = max(0.0, round(now + d, 9) - now)
+        await asyncio.sleep(d * clock.scale)
         self._check()
 
     async def sleep_until(self, t: float) -> None:
@@ -353,8 +358,8 @@ class PyProc(Proc):
         self.task: asyncio.Task[None] | None = None
         self.results: dict[str, Value] = {}
         try:
-            params = {p: evaluate(a, self.env) for p, a in zip(bp.params, bp.args,
-                                                                strict=True)}
+            env = self.env
+            params = {p: fn(env) for p, fn in bp.arg_fns}
         except RSRuntimeError as e:
             self.params = {}
             k.record_create(self, bp.schema, bp.text, bp.site)

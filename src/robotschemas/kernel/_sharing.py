@@ -1,13 +1,23 @@
 """Definition 7 at run time: identical terms in different components of one concurrent
-scope are ONE schema instance (decided as the analyser's ``semantics/sharing.py``).
+scope are ONE schema instance, decided exactly as the analyser's
+``semantics/sharing.py`` decides it.
 
 A :class:`ScopeProc` keeps a table of shared SIs, keyed by the shared subterm and the
-values of its free names.  The first activation (a :class:`RefProc`) creates the SI, on
-the slots of the component it occurs in; later activations attach and end when it ends,
-with its status and (renamed) bindings; an activation after the end ends at once with
-that outcome, except in the component that created the SI, where it creates a new one
-(``A ; A`` is two instances).  Killing any context that holds the SI kills it for every
-context.  When the scope ends, shared SIs still running are killed with it.
+values of its free names.  An activation (a :class:`RefProc`) takes no step: like the
+analyser, the scope *normalises* after the step that activated it, and only activations
+still alive then count.  Normalising repeats until nothing changes:
+
+1. new activations of a key with no SI create it; activations in the same step all
+   *co-create* it (on the slots of the first of their components); after an SI has
+   ended and its end has been seen, new activations that all sit in co-creating
+   components create a new SI (``A ; A`` is two instances), others attach to the old
+   one and end at once with its outcome;
+2. if fewer contexts hold a running SI than at the end of the last step, one of them was
+   killed: the SI is killed for every context, and the others see it end ``KILLED``;
+3. activations of a SI that has ended end with its status and (renamed) bindings.
+
+Reference counts are committed when the kernel has settled the whole step.  When the
+scope ends, shared SIs still running are killed with it.
 """
 
 from __future__ import annotations
@@ -15,7 +25,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..expressions import Value
-from ._core import ABORT, Binds, Ctx, Proc, Slot
+from ._core import ABORT, KILLED, Binds, Ctx, Proc, Slot
 from ._operators import ConcProc, spawn
 
 __all__ = ["Entry", "RefProc", "ScopeProc"]
@@ -24,87 +34,162 @@ __all__ = ["Entry", "RefProc", "ScopeProc"]
 class Entry:
     """One shared SI; it is the SI's parent (the SI belongs to the scope)."""
 
-    __slots__ = ("creator", "depth", "key", "refs", "scope", "si")
+    __slots__ = ("count", "creators", "depth", "done", "key", "refs", "scope", "settled",
+                 "si", "status")
 
-    def __init__(self, scope: ScopeProc, key: object, creator: int) -> None:
+    def __init__(self, scope: ScopeProc, key: object, creators: frozenset[int]) -> None:
         self.scope = scope
         self.key = key
-        self.creator = creator
+        self.creators = creators
         self.depth = scope.depth
-        self.refs: list[RefProc] = []
+        self.refs: list[RefProc] = []  # attached, alive
+        self.count = 0  # attached contexts when the last step was settled
+        self.done = False  # the SI has ended
+        self.status = 0  # the outcome its contexts see (KILLED if killed for all)
+        self.settled = False  # its end has been seen: later activations are new ones
         self.si: Proc | None = None
 
     def children_ended(self, children: list[Proc]) -> None:
-        self.scope.entry_ended(self)
+        self.child_ended(children[0])
+
+    def child_ended(self, child: Proc) -> None:
+        self.done = True
+        self.status = child.status
+        self.scope.mark()
 
 
 class ScopeProc(ConcProc):
     """A concurrent composition that owns a table of shared SIs."""
 
-    __slots__ = ("comp_cx", "comp_ports", "table")
+    __slots__ = ("comp_cx", "comp_ports", "dirty", "fresh", "table", "touched")
 
     def _setup(self, inner: Ctx) -> None:
         self.table: dict[object, Entry] = {}
         self.comp_ports: list[dict[str, Slot]] = []
         self.comp_cx: list[Ctx] = []
+        self.fresh: list[RefProc] = []  # activations not normalised yet
+        self.dirty = False
+        self.touched = False
 
     def _cx(self, i: int, inner: Ctx, ports: dict[str, Slot]) -> Ctx:
         shares = dict(inner.shares)
-        shares[self.bp.scope_id] = (self, i)
+        shares[self.bp.scope_id] = (self, frozenset((i,)))
         cx = Ctx(inner.k, inner.hidden, inner.xs, shares, inner.owner)
         self.comp_ports.append(ports)
         self.comp_cx.append(cx)
         return cx
 
-    def activate(self, ref: RefProc, key: object, comp: int) -> None:
-        e = self.table.get(key)
-        if e is None or (e.si is not None and e.si.status and comp == e.creator):
-            e = self._create(key, comp)
-        si = e.si
-        assert si is not None
-        ref.entry = e
-        if si.status:
-            ref.end(si.status, ref.mapped(si.binds))
-        else:
-            e.refs.append(ref)
+    def mark(self) -> None:
+        k = self.cx.k
+        if not self.dirty:
+            self.dirty = True
+            k.dirty.append(self)
+        if not self.touched:
+            self.touched = True
+            k.touched.append(self)
 
-    def _create(self, key: Any, comp: int) -> Entry:
+    def activate(self, ref: RefProc) -> None:
+        self.fresh.append(ref)
+        self.mark()
+
+    # ----------------------------------------------------------- normalising
+    def normalise(self) -> None:
+        self.dirty = False
+        for _ in range(10_000):
+            if self.status:
+                return
+            fresh = [r for r in self.fresh if not r.status]
+            self.fresh = []
+            by_key: dict[object, list[RefProc]] = {}
+            for r in fresh:
+                by_key.setdefault(r.key, []).append(r)
+            changed = False
+            for key in sorted(by_key, key=repr):
+                refs = by_key[key]
+                members = frozenset().union(*(r.comps for r in refs))
+                e = self.table.get(key)
+                if e is None or (e.done and e.settled and members <= e.creators):
+                    e = self._create(key, members)
+                    changed = True
+                for r in refs:
+                    r.entry = e
+                    e.refs.append(r)
+            for e in list(self.table.values()):
+                if not e.done and len(e.refs) < e.count:
+                    self._kill_for_all(e, "killed")
+                    changed = True
+            for e in list(self.table.values()):
+                if e.done and e.refs:
+                    si = e.si
+                    assert si is not None
+                    refs, e.refs = e.refs, []
+                    for r in refs:
+                        r.end(e.status, r.mapped(si.binds), "shared")
+                    changed = True
+            if changed:  # an end seen: activations from now on are new ones
+                for e in self.table.values():
+                    if e.done and not e.refs:
+                        e.settled = True
+            if not self.fresh:
+                return
+        raise RuntimeError("Definition 7 normalisation does not settle")
+
+    def commit(self) -> None:
+        """The step is settled: remember how many contexts hold each shared SI."""
+        self.touched = False
+        for e in self.table.values():
+            if e.done:
+                e.settled = True
+            else:
+                e.count = len(e.refs)
+
+    def _create(self, key: Any, members: frozenset[int]) -> Entry:
         key_id, values = key
         env: dict[str, Value] = dict(self.cx.k.base_env)
         env.update((n, v) for n, v in zip(self.bp.fvs[key_id], values, strict=True)
                    if v is not None)
-        e = Entry(self, key, comp)
+        e = Entry(self, key, members)
         self.table[key] = e
-        e.si = spawn(self.bp.inner[key_id], e, self.comp_ports[comp], env, self.comp_cx[comp])
+        first = min(members)
+        base = self.comp_cx[first]
+        shares = dict(base.shares)
+        shares[self.bp.scope_id] = (self, members)
+        cx = Ctx(base.k, base.hidden, base.xs, shares, base.owner)
+        si = spawn(self.bp.inner[key_id], e, self.comp_ports[first], env, cx)
+        e.si = si
+        if si.status:
+            e.done = True
+            e.status = si.status
         return e
 
-    def entry_ended(self, e: Entry) -> None:
-        """The shared SI ended by itself: every context holding it sees the end."""
+    def _kill_for_all(self, e: Entry, cause: str) -> None:
         si = e.si
         assert si is not None
-        refs, e.refs = e.refs, []
-        for r in refs:
-            r.end(si.status, r.mapped(si.binds))
+        si.kill(cause)
+        e.done = True
+        e.status = KILLED
+        e.count = 0
 
     def kill_shared(self, e: Entry, cause: str) -> None:
-        """A context holding ``e`` was killed: the SI is killed for every context."""
+        """Teardown: kill ``e`` and end every context holding it, at once."""
         si = e.si
         assert si is not None
-        if si.status:
+        if e.done:
             return
-        si.kill(cause)
+        self._kill_for_all(e, cause)
         refs, e.refs = e.refs, []
         for r in refs:
-            r.end(ABORT, r.mapped(si.binds), cause)
+            r.end(KILLED, r.mapped(si.binds), cause)
 
     def _running_entries(self) -> list[Entry]:
         return [e for e in self.table.values() if e.si is not None and not e.si.status]
 
     def _extra_binds(self) -> Binds:
         out: Binds = {}
-        for e in self._running_entries():  # defensive: normally killed with the refs
+        for e in self._running_entries():  # the scope ends: shared SIs end with it
             assert e.si is not None
             e.si.kill("killed")
+            e.done = True
             out.update((n, v) for n, v in e.si.binds.items() if not n.startswith("__r"))
         return out
 
@@ -112,7 +197,8 @@ class ScopeProc(ConcProc):
         out = ConcProc.current_binds(self)
         for e in self._running_entries():
             assert e.si is not None
-            out.update(e.si.current_binds())
+            out.update((n, v) for n, v in e.si.current_binds().items()
+                       if not n.startswith("__r"))
         return out
 
     def halt_children(self, cause: str) -> None:
@@ -120,6 +206,7 @@ class ScopeProc(ConcProc):
         for e in self._running_entries():
             assert e.si is not None
             e.si.kill(cause)
+            e.done = True
 
     def waits(self, out: list[tuple[Proc, str]]) -> None:
         ConcProc.waits(self, out)
@@ -129,16 +216,18 @@ class ScopeProc(ConcProc):
 
 
 class RefProc(Proc):
-    """An activation of a shared subterm; attached to the SI until it ends."""
+    """An activation of a shared subterm: attached to its SI after normalisation."""
 
-    __slots__ = ("entry",)
+    __slots__ = ("comps", "entry", "key", "scope")
 
     def start(self) -> None:
         bp = self.bp
-        scope, comp = self.cx.shares[bp.scope_id]
-        key = (bp.key_id, tuple(self.env.get(v) for v in bp.fv))
+        scope, comps = self.cx.shares[bp.scope_id]
+        self.scope: ScopeProc = scope
+        self.comps: frozenset[int] = comps
+        self.key = (bp.key_id, tuple(self.env.get(v) for v in bp.fv))
         self.entry: Entry | None = None
-        scope.activate(self, key, comp)
+        scope.activate(self)
 
     def mapped(self, binds: Binds) -> Binds:
         return {mine: binds[theirs] for theirs, mine in self.bp.result_map if theirs in binds}
@@ -153,15 +242,15 @@ class RefProc(Proc):
     def kill(self, cause: str = "killed") -> None:
         if self.status:
             return
-        binds = self.current_binds()
+        self.binds = self.current_binds()
         self.status = ABORT
-        self.binds = binds
         e = self.entry
-        if e is None:
-            return
-        if self in e.refs:
+        if e is not None and self in e.refs:
             e.refs.remove(self)
-        e.scope.kill_shared(e, cause)
+            if cause == "stopped":
+                e.scope.kill_shared(e, cause)
+            else:
+                e.scope.mark()  # normalisation kills the SI for every context
 
     def waits(self, out: list[tuple[Proc, str]]) -> None:
         pass  # the shared SI reports its own waits

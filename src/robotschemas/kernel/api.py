@@ -51,6 +51,7 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import inspect
 import itertools
@@ -73,7 +74,7 @@ __all__ = ["Abort", "EnvironmentImpl", "SchemaImpl", "SchemaSet", "WorldFactory"
 SchemaFn = Callable[..., Awaitable[Any]]
 
 
-class Abort(Exception):  # noqa: N818 - it is the RS word for the outcome
+class Abort(Exception):
     """Raise inside a schema to end its instance with status abort (no error)."""
 
 
@@ -175,13 +176,13 @@ def schema(signature: str | SchemaFn | None = None, /, *, name: str | None = Non
     """
     if callable(signature):
         return schema()(signature)
+    head = _parse_signature(signature) if signature is not None else None
 
     def wrap(fn: SchemaFn) -> SchemaImpl:
         if not inspect.iscoroutinefunction(fn):
             raise TypeError(f"schema {getattr(fn, '__name__', fn)!r} must be an async "
                             "function ('async def')")
-        if signature is not None:
-            head = _parse_signature(signature)
+        if head is not None:
             decl = (head.name, head.param_names, tuple(head.ins or ()),
                     tuple(head.outs or ()), head.result_names)
         else:
@@ -279,7 +280,7 @@ def load_schemas(source: str | Path | ModuleType | Iterable[object]) -> SchemaSe
         module = _import_file(Path(source))
         out.sources.append(str(source))
     else:
-        for obj in source:
+        for obj in source:  # type: ignore[union-attr]
             out.add(obj)
         return out
     for value in vars(module).values():
@@ -312,8 +313,6 @@ def _import_file(path: Path) -> ModuleType:
             from None
     finally:
         sys.modules.pop(name, None)
-        try:
+        with contextlib.suppress(ValueError):
             sys.path.remove(folder)
-        except ValueError:
-            pass
     return module

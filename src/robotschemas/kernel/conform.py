@@ -284,7 +284,11 @@ def conforms(program: str | A.Program, name: str | None, trace: Trace, *,
                     + hint, i, event, step.time, possible)
             current = nxt
     except (ZeroTimeLoop, RSRuntimeError) as e:
-        return Conformance(None, labels, 0, f"the semantics cannot be explored: {e}")
+        return Conformance(None, labels, 0, f"inconclusive: the semantics cannot be "
+                           f"explored: {e}")
+    except RecursionError:
+        return Conformance(None, labels, 0, "inconclusive: the states of the semantics "
+                           "along this run nest too deeply to explore")
     want = "running" if status in ("running", "stuck") else status
     reached = {_status_of(ts) for ts, _ in current}
     if want not in reached:

@@ -2,7 +2,7 @@
 
 Examples
 --------
->>> r = run("port a, b\\nRelay = IN[a]<v> : OUT[b, v + 1]", "Relay", inputs=["a=2@3"])
+>>> r = run("port a, b", term="IN[a]<v> : OUT[b, v + 1]", inputs=["a=2@3"])
 >>> r.status, r.time, r.bindings, r.outputs
 ('ok', 3.0, {'v': 2}, [{'port': 'b', 'value': 3, 'time': 3.0}])
 >>> run("T = DELAY[1] ; DELAY[2] ; ABORT", "T").to_json()["status"]
@@ -12,7 +12,7 @@ Examples
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
@@ -50,6 +50,8 @@ class RunResult:
     warnings: list[str] = field(default_factory=list)
     tasks_created: int = 0
     tasks_alive: int = 0
+    world: Any = None  # the run's simulated world (see robotschemas.kernel.world)
+    task_ends: dict[str, float] = field(default_factory=dict)  # task -> when it finished
 
     @property
     def events(self) -> int:
@@ -70,7 +72,7 @@ class RunResult:
         }
 
 
-def parse_input(text: str, constants: dict[str, Value] | None = None
+def parse_input(text: str, constants: Mapping[str, Value] | None = None
                 ) -> tuple[str, Value, float]:
     """``"PORT=VALUE@TIME"`` (``@TIME`` optional: 0) as ``(port, value, time)``.
 
@@ -112,7 +114,8 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
         realtime: bool = False, time_scale: float = 1.0,
         inputs: Sequence[str | tuple[str, Value, float]] = (), ran_mean: float = 1.0,
         max_instant_steps: int = 5_000_000, max_events: int | None = None,
-        file: str | None = None, source: str | None = None) -> RunResult:
+        file: str | None = None, source: str | None = None,
+        observer: Any = None) -> RunResult:
     """Run definition ``name`` (or the term text ``term``) of ``program``.
 
     ``schemas``: the Python side (a :class:`SchemaSet`, a path to a ``.py`` file, a
@@ -120,7 +123,8 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     ``realtime`` runs on the wall clock, ``time_scale`` seconds per unit.  ``inputs`` are
     scripted environment writes (``"PORT=VALUE@TIME"`` or tuples).  ``until`` stops the
     run at that time (status ``running`` if it has not ended).  ``seed`` makes the run
-    reproducible: it drives RAN, automaton choices and ``ctx.random``.
+    reproducible: it drives RAN, automaton choices and ``ctx.random``.  ``observer``
+    (``start(kernel)``/``stop()``) watches the run, e.g. the live terminal view.
     """
     if (name is None) == (term is None):
         raise RSError("give either a definition name or a term")
@@ -144,7 +148,13 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     k = Kernel(plan, sset, seed=seed, until=until, realtime=realtime, time_scale=time_scale,
                inputs=scripted, ran_mean=ran_mean, max_instant_steps=max_instant_steps,
                max_events=max_events)
-    k.run()
+    if observer is not None:
+        observer.start(k)
+    try:
+        k.run()
+    finally:
+        if observer is not None:
+            observer.stop()
     header: dict[str, Any] = {
         "program": file or prog.file,
         "definition": name,
@@ -171,7 +181,8 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
         waiting=k.waiting,
         errors=[{"id": i, "message": m} for i, m in k.errors],
         reason=k.reason, seed=seed, warnings=list(plan.warnings),
-        tasks_created=k.tasks_created, tasks_alive=len(k.live_tasks))
+        tasks_created=k.tasks_created, tasks_alive=len(k.live_tasks), world=k.world,
+        task_ends=dict(k.task_ends))
 
 
 def run_file(path: str | Path, name: str | None = None, **options: Any) -> RunResult:

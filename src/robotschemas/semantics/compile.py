@@ -343,50 +343,7 @@ class Compiler:
     def _open_scope(self, comps: list[A.Term], ifaces: list[Interface]
                     ) -> dict[int, tuple[A.Term, frozenset[str]]] | None:
         """Find the subterms shared by two or more flattened components; push a scope."""
-        flat: list[tuple[int, A.Term]] = []
-
-        def flatten(t: A.Term, direct: int) -> None:
-            if is_concurrent(t):
-                for c in concurrent_parts(t)[0]:
-                    flatten(c, direct)
-            else:
-                flat.append((direct, t))
-
-        for d, c in enumerate(comps):
-            flatten(c, d)
-        outer = self._shared_keys()
-
-        def count(candidates: set[A.Term] | None
-                  ) -> tuple[dict[A.Term, set[int]], dict[A.Term, list[tuple[int, A.Term]]]]:
-            """Occurrences per key; with ``candidates``, only outermost candidate
-            occurrences count (inside a shared SI nothing needs sharing again)."""
-            seen: dict[A.Term, set[int]] = {}
-            occ: dict[A.Term, list[tuple[int, A.Term]]] = {}
-            for fi, (d, c) in enumerate(flat):
-                stack = [c]
-                while stack:
-                    s = stack.pop()
-                    k = share_key(s)
-                    if k not in outer:
-                        seen.setdefault(k, set()).add(fi)
-                        occ.setdefault(k, []).append((d, s))
-                        if candidates is not None and k in candidates:
-                            continue
-                    if isinstance(s, A.Compose):
-                        stack.extend((s.right, s.left))
-                    elif isinstance(s, A.Network | A.Assemblage):
-                        stack.extend(reversed(s.components))
-            return seen, occ
-
-        seen_in, occurrences = count(None)
-        shared = {k for k, m in seen_in.items() if len(m) >= 2}
-        while True:
-            seen_in, occurrences = count(shared)
-            again = {k for k in shared if len(seen_in.get(k, ())) >= 2}
-            if again == shared:
-                break
-            shared = again
-        seen_in = {k: v for k, v in seen_in.items() if k in shared}
+        seen_in, occurrences = shared_occurrences(comps, self._shared_keys())
         keys: dict[int, tuple[A.Term, frozenset[str]]] = {}
         by_key: dict[A.Term, int] = {}
         for k, members in seen_in.items():
@@ -476,6 +433,58 @@ def _recursive_definitions(model: Model) -> frozenset[str]:
                 reaching.add(name)
                 changed = True
     return frozenset(reaching)
+
+
+Occurrences = dict[A.Term, list[tuple[int, A.Term]]]
+
+
+def shared_occurrences(comps: list[A.Term], outer: set[A.Term]
+                       ) -> tuple[dict[A.Term, set[int]], Occurrences]:
+    """Definition 7 over the components of a new scope: the share keys that occur in two
+    or more flattened components (``key -> flattened component numbers``) and each such
+    key's outermost occurrences (``key -> [(component number, subterm)]``).  Keys in
+    ``outer`` belong to an enclosing scope and are skipped; inside a shared subterm
+    nothing is shared again, which is why the candidates are narrowed to a fixpoint."""
+    flat: list[tuple[int, A.Term]] = []
+
+    def flatten(t: A.Term, direct: int) -> None:
+        if is_concurrent(t):
+            for c in concurrent_parts(t)[0]:
+                flatten(c, direct)
+        else:
+            flat.append((direct, t))
+
+    for d, c in enumerate(comps):
+        flatten(c, d)
+
+    def count(candidates: set[A.Term] | None) -> tuple[dict[A.Term, set[int]], Occurrences]:
+        seen: dict[A.Term, set[int]] = {}
+        occ: Occurrences = {}
+        for fi, (d, c) in enumerate(flat):
+            stack = [c]
+            while stack:
+                s = stack.pop()
+                k = share_key(s)
+                if k not in outer:
+                    seen.setdefault(k, set()).add(fi)
+                    occ.setdefault(k, []).append((d, s))
+                    if candidates is not None and k in candidates:
+                        continue
+                if isinstance(s, A.Compose):
+                    stack.extend((s.right, s.left))
+                elif isinstance(s, A.Network | A.Assemblage):
+                    stack.extend(reversed(s.components))
+        return seen, occ
+
+    seen_in, occurrences = count(None)
+    shared = {k for k, m in seen_in.items() if len(m) >= 2}
+    while True:
+        seen_in, occurrences = count(shared)
+        again = {k for k in shared if len(seen_in.get(k, ())) >= 2}
+        if again == shared:
+            break
+        shared = again
+    return {k: v for k, v in seen_in.items() if k in shared}, occurrences
 
 
 def share_key(t: A.Term) -> A.Term:

@@ -90,6 +90,7 @@ def explore(
     timed: bool = True,
     max_states: int = 200_000,
     max_live: int | None = 1_000,
+    max_transitions: int | None = 20_000_000,
     progress: Progress | None = None,
     compiler: Compiler | None = None,
 ) -> Exploration:
@@ -237,6 +238,12 @@ def explore(
                 lab_append(a)
                 dst_append(t)
             count += 1
+            if max_transitions is not None and len(src) > max_transitions:
+                # a tick with n RANs running has 2**n successors: few states, but
+                # more transitions than memory holds
+                complete = False
+                reason = f"the transition bound ({max_transitions} transitions) was reached"
+                return
             if progress is not None and count % 5000 == 0:
                 progress(len(states), len(src), len(queue))
     old_limit = sys.getrecursionlimit()

@@ -26,7 +26,7 @@ from typing import Any
 
 from ..errors import RSError
 
-__all__ = ["Bar", "Row", "draw_timeline", "timeline_rows"]
+__all__ = ["Bar", "Row", "draw_timeline", "port_signals", "timeline_rows"]
 
 COLOURS = {
     "ok": "#4caf50",
@@ -57,6 +57,7 @@ class Row:
     depth: int
     bars: list[Bar] = field(default_factory=list)
     lanes: int = 1
+    parent: int | None = None  # the row of the enclosing instance
 
 
 def _show(v: Any) -> str:
@@ -72,9 +73,11 @@ def timeline_rows(trace: Any) -> list[Row]:
     events = trace.events() if hasattr(trace, "events") else trace["events"]
     header = trace.header if hasattr(trace, "header") else trace
     end_time = float(header.get("time", 0.0) or 0.0)
+    sites = list(header.get("sites", []) or [])
     rows: dict[int, Row] = {}
     bars: dict[int, Bar] = {}
     depth: dict[int, int] = {}
+    site_of: dict[int, int] = {}
     for e in events:
         kind = e["kind"]
         if kind == "create":
@@ -82,25 +85,29 @@ def timeline_rows(trace: Any) -> list[Row]:
             parent = e.get("parent")
             depth[pid] = depth.get(parent, -1) + 1 if parent is not None else 0
             site = int(e.get("site", pid))
+            site_of[pid] = site
             row = rows.get(site)
             if row is None:
-                row = rows[site] = Row(site, str(e.get("label", e["name"])), depth[pid])
+                text = sites[site] if 0 <= site < len(sites) else e.get("label", e["name"])
+                row = rows[site] = Row(site, str(text), depth[pid],
+                                       parent=site_of.get(parent) if parent is not None
+                                       else None)
             bar = Bar(pid, str(e.get("label", "")), float(e["t"]), end_time, "running")
             bars[pid] = bar
             row.bars.append(bar)
         elif kind == "end":
-            bar = bars.get(e["id"])
-            if bar is not None:
-                bar.end = float(e["t"])
+            ended = bars.get(e["id"])
+            if ended is not None:
+                ended.end = float(e["t"])
                 cause = e.get("cause", "self")
                 status = e.get("status", "ok")
-                bar.how = ("killed" if cause == "killed" else "error" if cause == "error"
-                           else "stopped" if status == "stopped" else str(status))
+                ended.how = ("killed" if cause == "killed" else "error" if cause == "error"
+                             else "stopped" if status == "stopped" else str(status))
         elif kind in ("read", "write"):
-            bar = bars.get(e["id"])
-            if bar is not None:
+            marked = bars.get(e["id"])
+            if marked is not None:
                 item = (float(e["t"]), f"{e['port']}={_show(e['value'])}")
-                (bar.reads if kind == "read" else bar.writes).append(item)
+                (marked.reads if kind == "read" else marked.writes).append(item)
         elif kind == "stop":
             end_time = float(e["t"])
     for bar in bars.values():
@@ -120,13 +127,46 @@ def timeline_rows(trace: Any) -> list[Row]:
         row.lanes = max(1, min(len(ends), 4))
         for bar in row.bars:
             bar.lane = min(bar.lane, 3)
-    return list(rows.values())
+    children: dict[int | None, list[Row]] = {}
+    for row in rows.values():
+        key = row.parent if row.parent in rows and row.parent != row.site else None
+        children.setdefault(key, []).append(row)
+    ordered: list[Row] = []
+    seen: set[int] = set()
+
+    def visit(row: Row) -> None:
+        if row.site in seen:
+            return
+        seen.add(row.site)
+        ordered.append(row)
+        for child in children.get(row.site, []):
+            visit(child)
+
+    for row in children.get(None, []):
+        visit(row)
+    ordered += [r for r in rows.values() if r.site not in seen]
+    return ordered
+
+
+def port_signals(trace: Any, min_points: int = 8, max_ports: int = 4
+                 ) -> dict[str, list[tuple[float, float]]]:
+    """Numeric values written on ports, per port name, for ports written often."""
+    events = trace.events() if hasattr(trace, "events") else trace["events"]
+    found: dict[str, list[tuple[float, float]]] = {}
+    for e in events:
+        if e["kind"] in ("write", "input") and isinstance(e["value"], int | float) \
+                and not isinstance(e["value"], bool):
+            found.setdefault(str(e["port"]), []).append((float(e["t"]), float(e["value"])))
+    busy = [p for p, pts in found.items() if len(pts) >= min_points]
+    return {p: found[p] for p in busy[:max_ports]}
 
 
 def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
-                  max_rows: int = 40, width: float = 11.0) -> None:
+                  max_rows: int = 40, width: float = 11.0,
+                  signals: dict[str, list[tuple[float, float]]] | None = None) -> None:
     """Draw the timeline of ``trace`` (a :class:`~robotschemas.kernel.Trace` or its JSON)
-    into ``path``."""
+    into ``path``.  Ports written often with numbers get a panel of their values over
+    time on top; ``signals`` adds curves of your own (e.g. from the simulated world)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
@@ -143,19 +183,36 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
     lane_h = 0.8
     heights = [r.lanes * lane_h + 0.4 for r in rows] + ([1.2] if env else [])
     total = sum(heights) or 1.0
-    fig = Figure(figsize=(width, min(2.0 + 0.42 * total, 40.0)))
+    curves = dict(port_signals(trace))
+    curves.update(signals or {})
+    top_h = 2.6 if curves else 0.0
+    fig = Figure(figsize=(width, min(2.0 + 0.42 * total + top_h, 44.0)))
     FigureCanvasAgg(fig)
-    ax = fig.add_subplot(1, 1, 1)
+    if curves:
+        grid = fig.add_gridspec(2, 1, height_ratios=[top_h, 0.42 * total + 1.0], hspace=0.08)
+        panel = fig.add_subplot(grid[0])
+        ax = fig.add_subplot(grid[1], sharex=panel)
+        for key, pts in curves.items():
+            pts = sorted(pts)
+            panel.step([t for t, _ in pts], [v for _, v in pts], where="post", label=key,
+                       linewidth=1.1)
+        panel.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
+        panel.grid(color="#eceff1", linewidth=0.6)
+        panel.tick_params(labelbottom=False, labelsize=7)
+        panel.set_ylabel("values", fontsize=7)
+    else:
+        ax = fig.add_subplot(1, 1, 1)
     y = 0.0
     ticks, labels = [], []
+    longest = 11
     reads_x: list[float] = []
     reads_y: list[float] = []
     writes_x: list[float] = []
     writes_y: list[float] = []
     for row, h in zip(rows, heights, strict=False):
-        top = y
+        row_top = y
         for bar in row.bars:
-            by = top + 0.2 + bar.lane * lane_h
+            by = row_top + 0.2 + bar.lane * lane_h
             colour = COLOURS.get(bar.how, "#9e9e9e")
             width_ = bar.end - bar.start
             if width_ <= 1e-9:
@@ -165,6 +222,11 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
                 ax.broken_barh([(bar.start, width_)], (by + 0.08, lane_h - 0.16),
                                facecolors=colour, edgecolor="#37474f", linewidth=0.4,
                                hatch="//" if bar.how == "stopped" else None, alpha=0.9)
+            if width_ > 0.06 * span and bar.label and bar.label != row.label \
+                    and len(row.bars) <= 12:
+                room = max(4, int(width_ / span * width * 13))
+                ax.text(bar.start + 0.01 * span, by + lane_h / 2, _clip(bar.label, room),
+                        fontsize=6, va="center", color="#102027", clip_on=True)
             if bar.how == "killed":
                 ax.plot([bar.end], [by + lane_h / 2], marker="x", color="#37474f",
                         markersize=6, zorder=4)
@@ -178,8 +240,9 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
                 for t, text in sorted(marks):
                     ax.annotate(text, (t, mid), xytext=(2, 5), textcoords="offset points",
                                 fontsize=6, color="#263238")
-        ticks.append(top + h / 2)
+        ticks.append(row_top + h / 2)
         labels.append("  " * min(row.depth, 6) + _clip(row.label))
+        longest = max(longest, len(labels[-1]))
         y += h
     if env:
         mid = y + 0.6
@@ -206,22 +269,30 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
     ax.set_xlim(-0.02 * span, span * 1.02)
     ax.set_yticks(ticks)
     ax.set_yticklabels(labels, fontsize=7, family="monospace")
+    for tick_label in ax.get_yticklabels():
+        tick_label.set_horizontalalignment("left")
+    ax.tick_params(axis="y", pad=4.3 * longest + 4, length=0)
     ax.set_xlabel("time (units)" + ("" if header.get("clock") != "realtime" else
                                     f", 1 unit = {header.get('time_scale')} s"))
     ax.grid(axis="x", color="#eceff1", linewidth=0.6)
     ax.set_axisbelow(True)
     name = header.get("definition") or header.get("term") or "run"
     status = header.get("status", "?")
-    ax.set_title(title or f"{name}: {status} at t={end_time:g} (seed {header.get('seed', 0)}"
-                 f", {header.get('clock', 'virtual')} time)"
-                 + (f"; {hidden} more rows not shown" if hidden else ""), fontsize=9)
-    handles = [Patch(color=COLOURS[k], label=k) for k in ("ok", "abort", "killed",
-                                                           "error", "stopped")]
+    heading = title or (f"{name}: {status} at t={end_time:g} (seed {header.get('seed', 0)}, "
+                        f"{header.get('clock', 'virtual')} time)")
+    if hidden:
+        heading += f"; {hidden} more rows not shown"
+    (fig.axes[0] if curves else ax).set_title(heading, fontsize=9)
+    handles: list[Any] = [Patch(color=COLOURS[k], label=k)
+                          for k in ("ok", "abort", "killed", "error", "stopped")]
     handles += [Line2D([], [], marker="v", linestyle="", color="#1e88e5", label="read"),
                 Line2D([], [], marker="^", linestyle="", color="#8e24aa", label="write")]
     ax.legend(handles=handles, fontsize=6, loc="upper left", bbox_to_anchor=(1.0, 1.0),
               frameon=False)
-    fig.tight_layout()
+    if not curves:
+        fig.tight_layout()
+    else:
+        fig.subplots_adjust(left=0.03 + 0.0065 * longest, right=0.88, top=0.95, bottom=0.06)
     try:
         fig.savefig(str(path))
     except (OSError, ValueError) as e:
