@@ -267,3 +267,20 @@ def test_definition_7_follows_the_analyser_on_zero_time_kills() -> None:
     r = go("(INF ## (ABORT # INF), NULL) connect { }")
     assert r.status == "stuck"
     assert_conforms(r)
+
+
+@pytest.mark.parametrize(("term", "status"), [
+    ("(NULL # ABORT) # ABORT", "abort"),   # the two ABORTs are one SI
+    ("(NULL # ABORT) # NULL", "abort"),
+    ("NULL # (ABORT # NULL)", "abort"),
+    ("(NULL # NULL) # NULL", "ok"),
+])
+def test_transcondition_waits_for_shared_ends_of_the_same_step(term: str,
+                                                               status: str) -> None:
+    # a '#' decides only once its scope has normalised: a shared SI that ends in the
+    # same step as the other side is a simultaneous end (ok iff both ok), as in the
+    # analyser
+    r = go(term)
+    assert r.status == status
+    assert_each_instance_ends_once(r)
+    assert_conforms(r)
