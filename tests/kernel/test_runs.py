@@ -72,6 +72,16 @@ def test_inputs_must_be_top_level_inputs() -> None:
         go("IN[a]<v>", inputs=["zz=1"])
 
 
+def test_scripted_inputs_respect_a_declared_domain() -> None:
+    src = "port a: 0..1, b\nR = IN[a]<v> : OUT[b, v]\n"
+    with pytest.raises(RSError, match="not in the domain of port 'a'"):
+        run(src, "R", inputs=["a=5"])
+    assert run(src, "R", inputs=["a=1"]).status == "ok"
+    # a port declared without a domain takes any value in a run (analysis uses {0, 1})
+    free = run("port a, b\nR = IN[a]<v> : OUT[b, v]\n", "R", inputs=["a=3.5"])
+    assert free.status == "ok" and free.outputs[0]["value"] == 3.5
+
+
 def test_the_trace_saves_and_loads(tmp_path) -> None:
     r = go("(IN[a]<v> : OUT[x, v], IN[x]<w>) ## DELAY[3]", inputs=["a=1@1"])
     path = tmp_path / "t.json"

@@ -19,7 +19,7 @@ from types import ModuleType
 from typing import Any
 
 from ..errors import RSError, RSSyntaxError
-from ..expressions import Value, evaluate
+from ..expressions import Value, evaluate, format_value
 from ..semantics.explore import resolve_target
 from ..syntax import ast as A
 from ..syntax.parser import parse_expr, parse_program
@@ -70,6 +70,12 @@ class RunResult:
             "waiting": list(self.waiting),
             "errors": list(self.errors),
         }
+
+
+def _declared_domains(prog: A.Program) -> set[str]:
+    """The ports whose ``port`` declaration gives a value domain."""
+    return {spec.name for st in prog.statements if isinstance(st, A.PortDecl)
+            for spec in st.specs if spec.domain is not None}
 
 
 def parse_input(text: str, constants: Mapping[str, Value] | None = None
@@ -144,6 +150,11 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
             kind = "an output" if port in plan.outs else "not a port"
             raise RSError(f"input {port!r} is {kind} of {name or 'the term'} (top-level "
                           f"inputs: {have})")
+        declared = model.port_domains.get(port) if port in _declared_domains(prog) else None
+        if declared is not None and value not in declared:
+            shown = ", ".join(format_value(v) for v in declared[:12])
+            raise RSError(f"input {port}={format_value(value)}: the value is not in the "
+                          f"domain of port {port!r} ({shown})")
         scripted.append((port, value, t))
     k = Kernel(plan, sset, seed=seed, until=until, realtime=realtime, time_scale=time_scale,
                inputs=scripted, ran_mean=ran_mean, max_instant_steps=max_instant_steps,
