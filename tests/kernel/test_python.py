@@ -211,3 +211,24 @@ def test_a_python_run_conforms_to_the_abstract_semantics() -> None:
     r = go("(IN[a]<v> : Wait[v]<r>) # DELAY[6]", inputs=["a=3@1"])
     assert (r.status, r.time) == ("ok", 4.0)
     assert_conforms(r, SRC)
+
+
+@schema("Work <r>")
+async def _work(ctx):
+    import time
+
+    r = await asyncio.to_thread(lambda: (time.sleep(0.05), 42)[1])
+    await ctx.sleep(2)
+    return {"r": r}
+
+
+@pytest.mark.parametrize("realtime", [False, True])
+def test_a_schema_waiting_for_a_thread_is_not_stuck(realtime: bool) -> None:
+    # a driver call in a thread (asyncio.to_thread) is work in progress, not a wait on
+    # the kernel: the run is not idle, and virtual time does not jump past it
+    r = run("schema Work <r>\nP = Work<r> ; DELAY[1]\n", term="Work<r> ; DELAY[1]",
+            schemas=[_work], realtime=realtime, time_scale=0.01)
+    assert r.status == "ok"
+    assert r.bindings == {"r": 42}
+    if not realtime:
+        assert r.time == 3.0

@@ -102,3 +102,24 @@ def test_the_json_result_has_the_documented_keys() -> None:
     assert {"status", "time", "bindings", "events", "outputs"} <= set(data)
     assert data["outputs"] == [{"port": "b", "value": 1, "time": 2.0}]
     assert isinstance(data["events"], int)
+
+
+def test_a_definition_run_by_name_reports_its_declared_results() -> None:
+    r = run("port a\nTrip <d> = IN[a]<d> ; DELAY[2]\n", "Trip", inputs=["a=1@1"])
+    assert r.status == "ok" and r.time == 3.0
+    assert r.bindings == {"d": 1}
+
+
+def test_the_event_limit_stops_a_schema_that_streams_without_ending() -> None:
+    from robotschemas.kernel import schema
+
+    @schema("Chat()(x)")
+    async def chat(ctx):  # type: ignore[no-untyped-def]
+        i = 0
+        while True:
+            await ctx.write("x", i % 2)
+            i += 1
+
+    r = run("port x\nschema Chat()(x)\n", term="Chat", schemas=[chat], max_events=100)
+    assert r.status == "running" and "event limit" in r.reason
+    assert len(r.trace) < 120

@@ -68,8 +68,8 @@ def register(sub: Any) -> None:
                    "(repeatable)")
     p.add_argument("--ran-mean", type=_number, default=1.0, metavar="T",
                    help="mean delay of RAN in time units (default 1)")
-    p.add_argument("--max-events", type=_count, default=10_000_000, metavar="N",
-                   help="stop (status running) after N events (default 10000000)")
+    p.add_argument("--max-events", type=_count, default=2_000_000, metavar="N",
+                   help="stop (status running) after N events (default 2000000)")
     p.add_argument("--trace", metavar="F.json", help="save every event as JSON")
     p.add_argument("--timeline", metavar="F.svg", help="draw the run (svg, png or pdf)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -134,7 +134,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         emit_json(result.to_json())
     else:
         _print_run(args, result, wrote)
-    return 0 if result.status in ("ok", "running") else 1
+    # 0: ended ok, or still running at --until; 1: abort, stuck, or stopped by a bound
+    # (livelock, event limit) before --until
+    done = result.status == "ok" or (result.status == "running" and result.reason == "until")
+    return 0 if done else 1
 
 
 def _print_run(args: argparse.Namespace, r: Any, wrote: list[str]) -> None:

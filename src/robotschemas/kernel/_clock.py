@@ -69,6 +69,9 @@ class _KernelSelector(selectors.BaseSelector):
         self.real = selectors.DefaultSelector()
         self.clock: Clock | None = None
         self.vloop: VirtualEventLoop | None = None  # set for virtual time
+        #: calls running in an executor thread (``asyncio.to_thread``): while one runs,
+        #: the run is not idle and virtual time waits for it
+        self.in_flight = 0
 
     def register(self, fileobj: Any, events: int, data: Any = None) -> selectors.SelectorKey:
         return self.real.register(fileobj, events, data)
@@ -103,11 +106,13 @@ class _KernelSelector(selectors.BaseSelector):
         if clock.virtual:
             events = self.real.select(0)
             if not events and timeout != 0:
-                if timeout is None:
+                if self.in_flight:  # a thread works for a schema: wait for it
+                    events = self.real.select(None)
+                elif timeout is None:
                     clock.host.on_idle()
                 else:
                     clock.jump(timeout)
-        elif timeout is None and len(self.real.get_map()) <= 1:
+        elif timeout is None and len(self.real.get_map()) <= 1 and not self.in_flight:
             # only the loop's own wake-up pipe: nothing can ever wake us
             events = self.real.select(0)
             if not events:
@@ -118,7 +123,25 @@ class _KernelSelector(selectors.BaseSelector):
         return events
 
 
-class VirtualEventLoop(asyncio.SelectorEventLoop):
+class _KernelLoop(asyncio.SelectorEventLoop):
+    """A selector event loop that counts the calls it runs in executor threads."""
+
+    _kernel_selector: _KernelSelector
+
+    def run_in_executor(  # type: ignore[override]
+            self, executor: Any, func: Callable[..., Any], *args: Any) -> asyncio.Future[Any]:
+        fut = super().run_in_executor(executor, func, *args)
+        sel = self._kernel_selector
+        sel.in_flight += 1
+
+        def done(_: Any) -> None:
+            sel.in_flight -= 1
+
+        fut.add_done_callback(done)
+        return fut
+
+
+class VirtualEventLoop(_KernelLoop):
     """An event loop whose ``time()`` is virtual and jumps to the next timer."""
 
     def __init__(self) -> None:
@@ -147,7 +170,9 @@ def make_loop(virtual: bool) -> tuple[asyncio.AbstractEventLoop, _KernelSelector
         vloop = VirtualEventLoop()
         return vloop, vloop._kernel_selector
     selector = _KernelSelector()
-    return asyncio.SelectorEventLoop(selector), selector
+    loop = _KernelLoop(selector)
+    loop._kernel_selector = selector
+    return loop, selector
 
 
 class Clock:

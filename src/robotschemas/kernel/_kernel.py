@@ -313,6 +313,8 @@ class Kernel:
             w.step()
             if pending or self.dirty:
                 self.settle()
+            elif self.max_events is not None:
+                self._check_events()
             if self.steps - self.steps_mark > limit:
                 self._overrun()
                 if self.finished:
@@ -323,6 +325,8 @@ class Kernel:
         """Settle after a step taken outside the queue (by a Python task)."""
         if self.pending or self.dirty:
             self.settle()
+        elif self.max_events is not None:
+            self._check_events()
         if self.steps - self.steps_mark > self.max_instant_steps:
             self._overrun()
 
@@ -371,8 +375,12 @@ class Kernel:
             for scope in self.touched:
                 scope.commit()
             self.touched.clear()
-        if self.max_events is not None and len(self.trace) > self.max_events \
-                and not self.finished:
+        if self.max_events is not None:
+            self._check_events()
+
+    def _check_events(self) -> None:
+        assert self.max_events is not None
+        if len(self.trace) > self.max_events and not self.finished:
             self._finish_run("running", f"event limit: more than {self.max_events} events")
 
     def take(self, slot: Slot, proc: Proc, port: str) -> Any:

@@ -11,6 +11,7 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -139,6 +140,9 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     text = program if isinstance(program, str) else source
     prog = parse_program(program, file or "<input>") if isinstance(program, str) else program
     model, target = resolve_target(prog, name, term)
+    if name is not None and isinstance(target, A.Instance) and not target.results:
+        # a definition run by name reports the results it declares (``Trip <d> = ...``)
+        target = dataclasses.replace(target, results=model.schemas[name].result_names)
     sset = _schema_set(schemas)
     plan = compile_plan(model, target, sset.schemas)
     scripted = []
