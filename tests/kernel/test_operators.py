@@ -284,3 +284,18 @@ def test_transcondition_waits_for_shared_ends_of_the_same_step(term: str,
     assert r.status == status
     assert_each_instance_ends_once(r)
     assert_conforms(r)
+
+
+@pytest.mark.parametrize("term", [
+    # a co-creator killed in the step that created the SI kills it for every context:
+    # the shared OUT never writes
+    "(((ABORT, ABORT) ## OUT[x, 1]), ((OUT[x, 1] # DELAY[1]) ## (NULL ## NULL)))",
+    # an activation after the end is a new SI, inside a nested scope too
+    "((OUT[x, 1] : ((NULL, OUT[x, 1]), (NULL # ABORT))), OUT[x, 1])",
+    # parts ended only by kills from elsewhere did not end of their own accord
+    "(DELAY[1] # OUT[x, 1]) # (IN[a]<v>, DELAY[1] # IN[a]<v>)",
+])
+def test_definition_7_corner_cases_agree_with_the_analyser(term: str) -> None:
+    r = go(term, src="port a, x\n")
+    assert_each_instance_ends_once(r)
+    assert_conforms(r, src="port a, x\n")

@@ -333,3 +333,35 @@ def test_shared_si_in_a_zero_time_recurrence_is_reported(term: str, timed: bool)
     # time.  Design 4: that is reported (RSRuntimeError), it never crashes.
     with contextlib.suppress(RSError):
         explore(term, timed, PROGRAM)
+
+
+@pytest.mark.parametrize(("tail", "status"), [("ABORT ; (NULL, NULL)", "ok"),
+                                              ("ABORT : (ABORT, ABORT)", "abort")])
+def test_a_scope_nested_in_a_component_leaves_the_outer_scope_its_own_id(
+        tail: str, status: str) -> None:
+    # (NULL, NULL) opens a scope of its own while the outer one is being compiled; the
+    # outer scope's shared DELAY[1] must still be found (it once was not: no tick ended it)
+    e = explore(f"(DELAY[1], DELAY[1], {tail})", timed=True)
+    assert_lts(e.lts, lts(["s", "e"], [("s", "tick", "e")], **{status: ["e"]}))
+
+
+def test_an_activation_after_the_end_is_new_inside_a_nested_scope_too() -> None:
+    # OUT[x, 1] is shared by the two components; the ':' then activates it again, once
+    # directly and once inside the scope (NULL, ...) of its own: both are new SIs
+    # (terms in sequence are distinct instances), so x is written twice either way
+    for inner in ("OUT[x, 1]", "((NULL, OUT[x, 1]), (NULL # ABORT))"):
+        e = explore(f"((OUT[x, 1] : {inner}), OUT[x, 1])", timed=True)
+        assert e.complete
+        assert trace_possible(e.lts, ["x!1", "x!1"]), inner
+
+
+def test_a_network_ended_only_by_kills_from_elsewhere_is_killed_not_aborted() -> None:
+    # OUT ends the left '#' ok and kills the shared DELAY[1]; that kills the right side
+    # from another context (DELAY, then the shared IN), so the right side did not end of
+    # its own accord and the whole ends ok (once, a collapsed network turned the kill
+    # into an abort mark)
+    e = explore("(DELAY[1] # OUT[x, 1]) # (IN[a]<v>, DELAY[1] # IN[a]<v>)", timed=True)
+    tau = e.lts.label_id("tau")
+    first = [int(d) for s, a, d in zip(e.lts.src, e.lts.lab, e.lts.dst, strict=True)
+             if s == e.lts.initial and a == tau]
+    assert [int(e.lts.status[d]) for d in first] == [1]  # ok

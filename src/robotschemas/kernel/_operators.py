@@ -344,8 +344,8 @@ class ConcProc(Proc):
                 return
         elif kind == "#" and ended_now:
             if self._sharing_unsettled():
-                # a shared SI may still end other parts in this same step: decide when
-                # the enclosing scopes have normalised (the analyser decides after them)
+                # a shared SI may still end other parts in this same step: decide
+                # once this scope has normalised (as the analyser does)
                 if self.deferred is None:
                     self.deferred = []
                     self.cx.k.deferred.append(self)
@@ -370,13 +370,13 @@ class ConcProc(Proc):
             self._finish(ABORT)
 
     def _sharing_unsettled(self) -> bool:
-        """Is a Definition 7 scope that holds this process still to be normalised?"""
+        """Is this process a Definition 7 scope that still has to normalise this step?
+
+        Like the analyser, a scope decides its own ``#`` after it has normalised (a
+        shared SI it creates now may end in this same step); a ``#`` nested inside a
+        scope's component decides at once, before the scope normalises."""
         dirty = self.cx.k.dirty
-        if not dirty:
-            return False
-        if self in dirty:
-            return True
-        return any(scope in dirty for scope, _ in self.cx.shares.values())
+        return bool(dirty) and self in dirty
 
     def resettle(self) -> None:
         """Take the decision deferred by :meth:`_settle`, once the scopes have settled."""

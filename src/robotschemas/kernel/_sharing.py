@@ -108,12 +108,18 @@ class ScopeProc(ConcProc):
                 refs = by_key[key]
                 members = frozenset().union(*(r.comps for r in refs))
                 e = self.table.get(key)
-                if e is None or (e.done and e.settled and members <= e.creators):
+                created = e is None or (e.done and e.settled and members <= e.creators)
+                if created:
                     e = self._create(key, members)
                     changed = True
+                assert e is not None
                 for r in refs:
                     r.entry = e
                     e.refs.append(r)
+                if created:
+                    # its co-creators hold it from now on: one of them killed later in
+                    # this same step kills it for every context (as in the analyser)
+                    e.count = len(e.refs)
             for e in list(self.table.values()):
                 if not e.done and len(e.refs) < e.count:
                     self._kill_for_all(e, "killed")

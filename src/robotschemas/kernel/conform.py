@@ -37,7 +37,7 @@ from ..expressions import Value, format_value
 from ..semantics.compile import Compiler
 from ..semantics.core import ENDED, LAZY, TAU, Ctx, Node, State
 from ..semantics.explore import resolve_target
-from ..semantics.lts import ABORT, OK, TICK
+from ..semantics.lts import OK, TICK
 from ..semantics.sequential import ZeroTimeLoop
 from ..syntax import ast as A
 from ..syntax.model import Model
@@ -245,7 +245,8 @@ def _split(label: str) -> tuple[str, str, str]:
 
 def _status_of(ts: State) -> str:
     if ts[0] is ENDED:
-        return "ok" if ts[1] == OK else ("abort" if ts[1] == ABORT else "running")
+        # KILLED (ended by a kill from another context) is an abort
+        return "ok" if ts[1] == OK else "abort"
     return "running"
 
 

@@ -273,6 +273,8 @@ class Compiler:
         if w.diagnostics:
             raise RSStaticError(list(w.diagnostics))
         scope = None if nested else self._open_scope(comps, ifaces)
+        # this scope's id: scopes opened while compiling the components count on
+        scope_id = self._scope_counter
         try:
             nodes = [self._term(c, {}, needed, nested=True) for c in comps]
             inner: dict[int, Node] = {}
@@ -333,7 +335,7 @@ class Compiler:
                 tuple(rename.get(p, p) for p in iface.outs), needed)
         if scope:
             return ScopeNode(*args, scope_exists=hide and self.uses_exists,
-                             scope=self._scope_counter, inner=inner, fvs=fvs,
+                             scope=scope_id, inner=inner, fvs=fvs,
                              base_env=self.base_env)
         node = ConcNode(*args, scope_exists=hide and self.uses_exists)
         node.has_refs = any(_refs(n) for n in nodes)

@@ -193,6 +193,10 @@ class ConcNode(Node):
                 continue
             if project(c[2], self.needed):
                 return None
+            if c[1] == KILLED:
+                # killed from another context: whether the whole ends KILLED (only such
+                # kills ended it) or abort is not known yet, and a mark would say abort
+                return None
             # an ended-abort component decides a network's status (the rest then runs
             # "marked aborted"); for `P ## Q` the status of an ended Q does not matter
             aborted = aborted or (c[1] != OK and self.kind == "net")

@@ -118,6 +118,8 @@ class Ctx:
     alive: list[frozenset[str]] = field(default_factory=list)
     shared: list[Any] = field(default_factory=list)  # stack of Definition 7 tables
     depth: int = 0  # nested zero-time starts, to catch run-time unguarded recursion
+    #: the Definition 7 scope whose references are being resolved (None: any scope's)
+    resolving: int | None = None
 
     def problem(self, err: RSRuntimeError) -> None:
         if len(self.problems) < 100:

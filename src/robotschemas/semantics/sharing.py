@@ -96,6 +96,8 @@ class SharedRef(Node):
         return [(self, self.key(env))]
 
     def refresh(self, st: State, ctx: Ctx) -> list[State]:
+        if ctx.resolving is not None and ctx.resolving != self.scope:
+            return [st]  # only its own scope resolves it (see ScopeNode._refresh_all)
         entry = self._table(ctx).get(st[1])
         if entry is not None and is_ended(entry[2]):
             return [ended(entry[2][1], self._map(entry[2][2]))]
@@ -227,18 +229,25 @@ class ScopeNode(ConcNode):
         """Resolve every reference to an ended SI.  Afterwards each ended entry is
         marked settled (-1): a reference to it that appears later is a new activation."""
         options: list[tuple[State, ...]] = [()]
-        for c in comps:
-            nexts = refresh(c, ctx)
-            options = [(*o, n) for o in options for n in nexts]
-        results = []
-        for o in options:
-            t2 = dict(table)
-            for k, e in table.items():
-                if is_ended(e[2]):
-                    t2[k] = (k, e[1], e[2], -1)
-                else:
-                    t2[k] = (k, e[1], refresh(e[2], ctx)[0], e[3])
-            results.append((o, t2))
+        # only this scope's references: a reference of an outer scope that sits in here
+        # is resolved when that scope normalises, so that an activation started in this
+        # step after the outer SI ended is a new one, as it is outside a nested scope
+        was, ctx.resolving = ctx.resolving, self.scope
+        try:
+            for c in comps:
+                nexts = refresh(c, ctx)
+                options = [(*o, n) for o in options for n in nexts]
+            results = []
+            for o in options:
+                t2 = dict(table)
+                for k, e in table.items():
+                    if is_ended(e[2]):
+                        t2[k] = (k, e[1], e[2], -1)
+                    else:
+                        t2[k] = (k, e[1], refresh(e[2], ctx)[0], e[3])
+                results.append((o, t2))
+        finally:
+            ctx.resolving = was
         return results
 
     @contextmanager
