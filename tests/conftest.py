@@ -1,8 +1,10 @@
 """Shared pytest configuration: Hypothesis profiles.
 
-``dev`` (the default) keeps the suite fast; ``ci`` runs more examples, derandomised so a
-CI run is reproducible.  Choose with the environment variable ``HYPOTHESIS_PROFILE``
-(``HYPOTHESIS_PROFILE=ci pytest``).
+``dev`` (the default, what ``make test`` and CI run) keeps the suite fast and is
+derandomised: every run draws the same examples, so a run that passes here passes on a
+fresh machine.  ``ci`` runs more examples, derandomised too.  ``explore`` draws fresh
+random examples on every run, to look for new counterexamples.  Choose with the
+environment variable ``HYPOTHESIS_PROFILE`` (``HYPOTHESIS_PROFILE=explore pytest``).
 """
 
 from __future__ import annotations
@@ -15,6 +17,14 @@ settings.register_profile(
     "dev",
     max_examples=60,
     deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.register_profile(
+    "explore",
+    max_examples=200,
+    deadline=None,
+    print_blob=True,
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.register_profile(
