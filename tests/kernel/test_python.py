@@ -232,3 +232,28 @@ def test_a_schema_waiting_for_a_thread_is_not_stuck(realtime: bool) -> None:
     assert r.bindings == {"r": 42}
     if not realtime:
         assert r.time == 3.0
+
+
+@schema("Counter[upto]()(n) <total>")
+class Counter:
+    """A schema as a class: each instance has its own object and state."""
+
+    def __init__(self) -> None:
+        self.count = 0
+
+    async def run(self, ctx, upto):  # type: ignore[no-untyped-def]
+        while self.count < upto:
+            self.count += 1
+            await ctx.write("n", self.count)
+        return {"total": self.count}
+
+
+def test_a_schema_can_be_a_class_with_one_object_per_instance() -> None:
+    assert (Counter.name, Counter.params, Counter.outs) == ("Counter", ("upto",), ("n",))
+    src = "port n\nschema Counter[upto]()(n) <total>\n"
+    r = run(src, term="Counter[2]<t> ; Counter[3]<u>", schemas=[Counter])
+    assert r.status == "ok" and r.bindings == {"t": 2, "u": 3}
+    # the second instance counts from 1 again: a fresh object
+    assert [o["value"] for o in r.outputs] == [1, 2, 1, 2, 3]
+    with pytest.raises(TypeError, match="async def run"):
+        schema("Bad")(type("Bad", (), {"run": lambda self, ctx: None}))

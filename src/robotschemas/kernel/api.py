@@ -28,6 +28,10 @@ text as in the ``.rs`` file, which the kernel checks against it)::
         await ctx.sleep(1)
         return {"si": found}                   # a mapping sets results
 
+A class works too: ``@schema("Counter()(n)")`` on a class whose ``async def
+run(self, ctx, ...)`` does the work; every schema instance gets a fresh object, so its
+attributes are that instance's state.
+
 Returning ends the instance ok; raising :class:`Abort` ends it abort; any other
 exception ends it abort *and* is recorded, with its traceback, as an error of the run
 (the kernel goes on).  When the instance is killed (``P ## Q`` killing Q, ...) the
@@ -52,6 +56,8 @@ Examples
 from __future__ import annotations
 
 import contextlib
+import dataclasses
+import functools
 import importlib.util
 import inspect
 import itertools
@@ -179,9 +185,11 @@ def schema(signature: str | SchemaFn | None = None, /, *, name: str | None = Non
     head = _parse_signature(signature) if signature is not None else None
 
     def wrap(fn: SchemaFn) -> SchemaImpl:
+        if inspect.isclass(fn):
+            return _wrap_class(fn, wrap)
         if not inspect.iscoroutinefunction(fn):
             raise TypeError(f"schema {getattr(fn, '__name__', fn)!r} must be an async "
-                            "function ('async def')")
+                            "function ('async def') or a class with one ('async def run')")
         if head is not None:
             decl = (head.name, head.param_names, tuple(head.ins or ()),
                     tuple(head.outs or ()), head.result_names)
@@ -193,6 +201,24 @@ def schema(signature: str | SchemaFn | None = None, /, *, name: str | None = Non
         return impl
 
     return wrap
+
+
+def _wrap_class(cls: type, wrap: Callable[[SchemaFn], SchemaImpl]) -> SchemaImpl:
+    """A class whose ``async def run(self, ctx, **params)`` implements the schema: every
+    schema instance gets a fresh object (``cls()``), so its attributes are the
+    instance's own state."""
+    method = getattr(cls, "run", None)
+    if method is None or not inspect.iscoroutinefunction(method):
+        raise TypeError(f"schema class {cls.__name__!r} needs a method 'async def "
+                        "run(self, ctx, ...)'")
+
+    async def run(ctx: Any, **params: Any) -> Any:
+        return await cls().run(ctx, **params)
+
+    run.__name__ = cls.__name__
+    run.__signature__ = inspect.signature(functools.partial(method, None))  # type: ignore[attr-defined]
+    impl = wrap(run)
+    return dataclasses.replace(impl, where=_where(cls))
 
 
 def _check_callable(fn: SchemaFn, impl: SchemaImpl) -> None:
