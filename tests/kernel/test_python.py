@@ -257,3 +257,18 @@ def test_a_schema_can_be_a_class_with_one_object_per_instance() -> None:
     assert [o["value"] for o in r.outputs] == [1, 2, 1, 2, 3]
     with pytest.raises(TypeError, match="async def run"):
         schema("Bad")(type("Bad", (), {"run": lambda self, ctx: None}))
+
+
+def test_an_unused_python_schema_is_warned_about() -> None:
+    @schema("Ghost")
+    async def ghost(ctx):  # type: ignore[no-untyped-def]
+        pass
+
+    @schema("Pair")
+    async def pair(ctx):  # type: ignore[no-untyped-def]
+        pass
+
+    r = run("Pair = NULL\n", "Pair", schemas=[ghost, pair])
+    assert r.status == "ok"
+    assert any("'Ghost'" in w and "declared nowhere" in w for w in r.warnings)
+    assert any("'Pair' is defined in RS" in w for w in r.warnings)

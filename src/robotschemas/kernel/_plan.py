@@ -147,6 +147,14 @@ def compile_plan(model: Model, term: A.Term, impls: Mapping[str, SchemaImpl]) ->
     root = c.term(term)
     if c.errors:
         raise RSStaticError(c.errors)
+    for name, impl in sorted(impls.items()):
+        info = model.schemas.get(name)
+        if info is None:
+            c.warnings.append(f"the Python schema '{name}' ({impl.where}) is declared "
+                              "nowhere in the program; it is not used")
+        elif info.kind in ("defined", "restriction"):
+            c.warnings.append(f"'{name}' is defined in RS; its Python implementation "
+                              f"({impl.where}) is not used")
     iface = term_interface(term, model)
     return Plan(model, root, iface.ins, iface.outs, c.base_env, c.sites, c.warnings)
 
