@@ -48,7 +48,12 @@ def test_run_trace_timeline_and_conform(plan: Path, tmp_path: Path,
     assert pic.read_bytes()[:4] == b"\x89PNG"
     capsys.readouterr()
     assert main(["conform", str(plan), "Relay", str(trace)]) == 0
-    assert "conforms" in capsys.readouterr().out
+    out, err = capsys.readouterr()
+    assert "conforms" in out and "changed" not in err
+    changed = tmp_path / "changed.rs"
+    changed.write_text(plan.read_text() + "// edited\n")
+    assert main(["conform", str(changed), "Relay", str(trace)]) == 0
+    assert "has changed since the trace was recorded" in capsys.readouterr().err
     data = json.loads(trace.read_text())
     for e in data["events"]:
         if e["kind"] == "output":

@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import argparse
+import hashlib
 import sys
 from typing import Any
 
@@ -177,6 +178,10 @@ def cmd_conform(args: argparse.Namespace) -> int:
     if name is not None and trace.header.get("definition") not in (None, name):
         sys.stderr.write(f"rs: warning: the trace was recorded from "
                          f"'{trace.header.get('definition')}', not '{name}'\n")
+    recorded = trace.header.get("source_sha256")
+    if recorded and recorded != hashlib.sha256(loaded.source.encode()).hexdigest():
+        sys.stderr.write(f"rs: warning: {args.file} has changed since the trace was "
+                         "recorded (its SHA-256 differs from the trace's source_sha256)\n")
     try:
         result = conforms(loaded.program, name, trace, term=term, max_states=args.max_states)
     except RSStaticError as e:
