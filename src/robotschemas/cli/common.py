@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from dataclasses import dataclass
@@ -12,7 +13,8 @@ from ..syntax import ast as A
 from ..syntax.check import CheckResult, check_program
 from ..syntax.parser import parse_program
 
-__all__ = ["CommandError", "Loaded", "emit_json", "load", "print_diagnostics", "read_text"]
+__all__ = ["CommandError", "Loaded", "at_least_one", "emit_json", "load", "non_negative",
+           "positive", "print_diagnostics", "read_text"]
 
 
 class CommandError(Exception):
@@ -79,3 +81,35 @@ def emit_json(obj: Any) -> None:
 def static_error(e: RSStaticError, source: str | None) -> CommandError:
     print_diagnostics(e.diagnostics, source)
     return CommandError("", 2)
+
+
+# ------------------------------------------------------------ argument types
+
+def at_least_one(text: str) -> int:
+    """An argparse type: a whole number >= 1 (a bound, a count)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError("must be at least 1")
+    return value
+
+
+def non_negative(text: str) -> float:
+    """An argparse type: a number >= 0 (a time)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError("must not be negative")
+    return value
+
+
+def positive(text: str) -> float:
+    """An argparse type: a number > 0 (a scale)."""
+    value = non_negative(text)
+    if value == 0:
+        raise argparse.ArgumentTypeError("must be positive")
+    return value

@@ -15,36 +15,17 @@ from typing import Any
 
 from ..errors import RSError, RSStaticError
 from ..expressions import format_value
-from .common import CommandError, emit_json, load, print_diagnostics
+from .common import (
+    CommandError,
+    at_least_one,
+    emit_json,
+    load,
+    non_negative,
+    positive,
+    print_diagnostics,
+)
 
 __all__ = ["register"]
-
-
-def _number(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError("must not be negative")
-    return value
-
-
-def _positive(text: str) -> float:
-    value = _number(text)
-    if value == 0:
-        raise argparse.ArgumentTypeError("must be positive")
-    return value
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError("must be at least 1")
-    return value
 
 
 def register(sub: Any) -> None:
@@ -59,17 +40,17 @@ def register(sub: Any) -> None:
     p.add_argument("--seed", type=int, default=0, metavar="N",
                    help="seed of RAN, automaton choices and the schemas' randomness "
                    "(default 0)")
-    p.add_argument("--until", type=_number, metavar="T", help="stop at time T")
+    p.add_argument("--until", type=non_negative, metavar="T", help="stop at time T")
     p.add_argument("--realtime", action="store_true",
                    help="run against the wall clock (with a live view on a terminal)")
-    p.add_argument("--time-scale", type=_positive, default=1.0, metavar="S",
+    p.add_argument("--time-scale", type=positive, default=1.0, metavar="S",
                    help="seconds per time unit with --realtime (default 1)")
     p.add_argument("--input", action="append", default=[], metavar="PORT=VALUE@TIME",
                    help="the environment writes VALUE to top-level input PORT at TIME "
                    "(repeatable)")
-    p.add_argument("--ran-mean", type=_number, default=1.0, metavar="T",
+    p.add_argument("--ran-mean", type=non_negative, default=1.0, metavar="T",
                    help="mean delay of RAN in time units (default 1)")
-    p.add_argument("--max-events", type=_count, default=2_000_000, metavar="N",
+    p.add_argument("--max-events", type=at_least_one, default=2_000_000, metavar="N",
                    help="stop (status running) after N events (default 2000000)")
     p.add_argument("--trace", metavar="F.json", help="save every event as JSON")
     p.add_argument("--timeline", metavar="F.svg", help="draw the run (svg, png or pdf)")
@@ -83,7 +64,7 @@ def register(sub: Any) -> None:
     p.add_argument("file", help="an RS file")
     p.add_argument("name", help="the definition that was run ('-': as recorded)")
     p.add_argument("trace", help="a trace saved by rs run --trace")
-    p.add_argument("--max-states", type=_count, default=200_000, metavar="N",
+    p.add_argument("--max-states", type=at_least_one, default=200_000, metavar="N",
                    help="states reachable between two labels before giving up "
                    "(default 200000)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")

@@ -13,7 +13,7 @@ from ..semantics.analysis import analyse, parse_trace, stuck_states
 from ..semantics.compile import Compiler
 from ..semantics.explore import Exploration, Progress, explore, resolve_target
 from ..semantics.lts import ABORT, OK
-from .common import CommandError, emit_json, load, print_diagnostics
+from .common import CommandError, at_least_one, emit_json, load, print_diagnostics
 
 __all__ = ["add_exploration_options", "explore_target", "register"]
 
@@ -21,22 +21,12 @@ __all__ = ["add_exploration_options", "explore_target", "register"]
 def add_exploration_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--untimed", action="store_true",
                    help="drop tick: DELAY and RAN may end after any number of steps")
-    p.add_argument("--max-states", type=_positive, default=200_000, metavar="N",
+    p.add_argument("--max-states", type=at_least_one, default=200_000, metavar="N",
                    help="stop exploring after N states (default 200000); the result is "
                    "then inconclusive")
-    p.add_argument("--max-live", type=_positive, default=1_000, metavar="N",
+    p.add_argument("--max-live", type=at_least_one, default=1_000, metavar="N",
                    help="do not expand states with more than N live instances "
                    "(default 1000)")
-
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError("must be at least 1")
-    return value
 
 
 def _add_target(p: argparse.ArgumentParser) -> None:

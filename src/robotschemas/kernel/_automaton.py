@@ -15,32 +15,15 @@ automaton expressions (the checker accepts them there).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from ..errors import RSRuntimeError
 from ..expressions import Value, evaluate, format_value
 from ..syntax import ast as A
+from ..syntax.automaton_table import AutoTrans, automaton_table
 from ._core import ABORT, EMPTY, OK, Binds, Proc, Slot
 from ._fastexpr import Compiled, compile_expr
-from ._operators import instance_label
+from ._operators import begin_instance
 
 __all__ = ["AutoProc", "AutoProgram"]
-
-
-@dataclass(frozen=True)
-class _Trans:
-    params: tuple[str, ...]
-    guard: Compiled | None
-    reads: tuple[tuple[str, str | None, Compiled | None], ...]
-    writes: tuple[tuple[str, Compiled], ...]
-    sets: tuple[tuple[int, Compiled], ...]
-    target: str
-    target_args: tuple[Compiled, ...]
-    tick: bool
-
-
-def _c(e: A.Expr | None) -> Compiled | None:
-    return compile_expr(e) if e is not None else None
 
 
 class AutoProgram:
@@ -53,28 +36,10 @@ class AutoProgram:
         self.results = head.result_names
         self.ins = tuple(head.ins or ())
         self.outs = tuple(head.outs or ())
-        self.initial: A.StateRef | None = None
-        self.finals: dict[str, int] = {}
-        self.trans: dict[str, list[_Trans]] = {}
-        index = {r: i for i, r in enumerate(self.results)}
-        for item in decl.items:
-            if isinstance(item, A.AutoInitial):
-                self.initial = item.state
-            elif isinstance(item, A.AutoFinal):
-                for s in item.states:
-                    self.finals[s] = OK if item.kind == "ok" else ABORT
-            else:
-                acts = item.actions
-                self.trans.setdefault(item.source.name, []).append(_Trans(
-                    item.source.params, _c(item.guard),
-                    tuple((a.port, a.var, _c(a.value)) for a in acts
-                          if isinstance(a, A.ReadAction)),
-                    tuple((a.port, compile_expr(a.value)) for a in acts
-                          if isinstance(a, A.WriteAction)),
-                    tuple((index[a.name], compile_expr(a.value)) for a in acts
-                          if isinstance(a, A.SetAction) and a.name in index),
-                    item.target.name, tuple(compile_expr(a) for a in item.target.args),
-                    any(isinstance(a, A.TickAction) for a in acts)))
+        table = automaton_table(decl).mapped(compile_expr)
+        self.initial = table.initial
+        self.finals = {s: OK if kind == "ok" else ABORT for s, kind in table.finals.items()}
+        self.trans = table.trans
         self.ticking = {s for s, ts in self.trans.items() if any(t.tick for t in ts)}
 
 
@@ -97,16 +62,9 @@ class AutoProc(Proc):
         self.state = ""
         self.args: tuple[Value, ...] = ()
         self.penv: dict[str, Value] | None = None
-        try:
-            env = self.env
-            params = {p: fn(env) for p, fn in bp.arg_fns}
-        except RSRuntimeError as e:
-            k.record_create(self, bp.schema, bp.text, bp.site)
-            k.record_error(self, e.message)
-            self.end(ABORT, {}, "error")
+        params = begin_instance(self)
+        if params is None:
             return
-        k.record_create(self, bp.schema, instance_label(bp.schema, params), bp.site, params)
-        self.cx.xs.add(bp.schema, self)
         penv = dict(k.base_env)
         penv.update(params)
         self.penv = penv
@@ -149,14 +107,14 @@ class AutoProc(Proc):
                 k.clock.at_tick(want, self)
         k.poke(self)
 
-    def _env(self, t: _Trans) -> dict[str, Value] | None:
+    def _env(self, t: AutoTrans[Compiled]) -> dict[str, Value] | None:
         if len(t.params) != len(self.args):
             return None
         env = dict(self.penv or {})
         env.update(zip(t.params, self.args, strict=True))
         return env
 
-    def _try(self, t: _Trans, ports: dict[str, Slot] | None) -> _Outcome | None:
+    def _try(self, t: AutoTrans[Compiled], ports: dict[str, Slot] | None) -> _Outcome | None:
         """The outcome of taking ``t`` now (None: not enabled).  ``ports`` is None for
         tick transitions, which touch no port."""
         env = self._env(t)

@@ -344,14 +344,14 @@ class Kernel:
         deferred = self.deferred
         while pending or dirty or deferred:
             if dirty:
-                scope = max(dirty, key=_depth)
-                if not pending or scope.depth >= max(p.depth for p in pending):
+                scope = _ready(dirty, pending)
+                if scope is not None:
                     dirty.remove(scope)
                     scope.normalise()
                     continue
             elif deferred:
-                d = max(deferred, key=_depth)
-                if not pending or d.depth >= max(p.depth for p in pending):
+                d = _ready(deferred, pending)
+                if d is not None:
                     deferred.remove(d)
                     d.resettle()
                     continue
@@ -480,6 +480,15 @@ class Kernel:
                 out.append({"id": 0, "name": "environment",
                             "waits_for": f"room on input {port} (to write {v!r})"})
         return out
+
+
+def _ready(waiting: list[Any], pending: list[Proc]) -> Any:
+    """The deepest of ``waiting`` if no pending end lies deeper (else None): a scope
+    normalises, and a deferred ``#`` decides, only after the ends inside it."""
+    w = max(waiting, key=_depth)
+    if not pending or w.depth >= max(p.depth for p in pending):
+        return w
+    return None
 
 
 def _depth(p: Any) -> int:

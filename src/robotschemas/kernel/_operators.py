@@ -24,7 +24,7 @@ from ._core import ABORT, EMPTY, KILLED, OK, Binds, Ctx, Proc, Slot, Watcher, me
 from ._leaves import XScope
 
 __all__ = ["AsyncLoopProc", "ConcProc", "InstanceProc", "SeqProc", "SyncLoopProc",
-           "Transfer", "spawn"]
+           "Transfer", "begin_instance", "spawn"]
 
 #: nested zero-time starts of instances before a run-time unguarded recursion is reported
 MAX_ZERO_TIME_DEPTH = 80
@@ -41,7 +41,21 @@ def spawn(bp: Any, parent: Any, ports: dict[str, Slot], env: dict[str, Value],
     return p
 
 
-class SeqProc(Proc):
+class _OneAtATime(Proc):
+    """A process that runs one part at a time, ``cur`` (sequences and ``:;``)."""
+
+    __slots__ = ()
+    cur: Proc
+
+    def halt_children(self, cause: str) -> None:
+        self.cur.kill(cause)
+
+    def waits(self, out: list[tuple[Proc, str]]) -> None:
+        if not self.cur.status:
+            self.cur.waits(out)
+
+
+class SeqProc(_OneAtATime):
     """``P ; Q`` or ``P : Q``."""
 
     __slots__ = ("cur", "lbinds", "phase")
@@ -85,15 +99,7 @@ class SeqProc(Proc):
         cur = self.cur.current_binds() if not self.cur.status else self.cur.binds
         return merge(self.lbinds, cur) if self.phase else dict(cur)
 
-    def halt_children(self, cause: str) -> None:
-        self.cur.kill(cause)
-
-    def waits(self, out: list[tuple[Proc, str]]) -> None:
-        if not self.cur.status:
-            self.cur.waits(out)
-
-
-class _Loop(Proc):
+class _Loop(_OneAtATime):
     """Shared state of the recurring operators."""
 
     __slots__ = ("acc", "cur", "envi", "mark", "phase", "zero")
@@ -186,14 +192,6 @@ class SyncLoopProc(_Loop):
     def current_binds(self) -> Binds:
         cur = self.cur.binds if self.cur.status else self.cur.current_binds()
         return merge(self.acc, cur)
-
-    def halt_children(self, cause: str) -> None:
-        self.cur.kill(cause)
-
-    def waits(self, out: list[tuple[Proc, str]]) -> None:
-        if not self.cur.status:
-            self.cur.waits(out)
-
 
 class AsyncLoopProc(_Loop):
     """``P :: Q`` = ``P : (Q, P :: Q)``: every success of P starts a fresh Q and P."""
@@ -438,18 +436,10 @@ class InstanceProc(Proc):
     def start(self) -> None:
         bp = self.bp
         k = self.cx.k
-        try:
-            env = self.env
-            params = {p: fn(env) for p, fn in bp.arg_fns}
-        except RSRuntimeError as e:
-            k.record_create(self, bp.schema, bp.text, bp.site)
-            k.record_error(self, e.message)
-            self.end(ABORT, {}, "error")
+        params = begin_instance(self)
+        if params is None:
             return
         self.params = params
-        k.record_create(self, bp.schema, instance_label(bp.schema, params), bp.site,
-                        params)
-        self.cx.xs.add(bp.schema, self)
         env = dict(k.base_env)
         env.update(params)
         ports = self.ports
@@ -490,6 +480,25 @@ class InstanceProc(Proc):
 
     def waits(self, out: list[tuple[Proc, str]]) -> None:
         self.body.waits(out)
+
+
+def begin_instance(proc: Proc) -> dict[str, Value] | None:
+    """The common start of a schema instance: evaluate its arguments, record its
+    creation and make it visible to EXISTS.  An argument that cannot be evaluated ends
+    the instance abort (recorded as an error) and gives None."""
+    bp = proc.bp
+    k = proc.cx.k
+    try:
+        env = proc.env
+        params = {p: fn(env) for p, fn in bp.arg_fns}
+    except RSRuntimeError as e:
+        k.record_create(proc, bp.schema, bp.text, bp.site)
+        k.record_error(proc, e.message)
+        proc.end(ABORT, {}, "error")
+        return None
+    k.record_create(proc, bp.schema, instance_label(bp.schema, params), bp.site, params)
+    proc.cx.xs.add(bp.schema, proc)
+    return params
 
 
 def instance_label(schema: str, params: dict[str, Value]) -> str:

@@ -22,7 +22,7 @@ from typing import Any
 
 from ..errors import Diagnostic, RSStaticError
 from ..expressions import Value
-from ..semantics.compile import canonical_results, free_vars, share_key, shared_occurrences
+from ..semantics.compile import canonical_results, free_vars, share_key, shareable_terms
 from ..syntax import ast as A
 from ..syntax.check import bound_names
 from ..syntax.interface import Interface, concurrent_parts, is_concurrent, term_interface, wire
@@ -342,28 +342,14 @@ class _Compiler:
         outer: set[A.Term] = set()
         for _, shared_keys in self._scopes:
             outer.update(shared_keys)
-        seen_in, occurrences = shared_occurrences(comps, outer)
+        shared, warnings = shareable_terms(comps, ifaces, outer, self.interface)
+        self.warnings.extend(warnings)
         keys: dict[int, A.Term] = {}
         by_key: dict[A.Term, int] = {}
-        for k, members in seen_in.items():
-            if len(members) < 2:
-                continue
-            ok = True
-            for d, s in occurrences[k]:
-                inner = self.interface(s)
-                if not (set(inner.ins) <= set(ifaces[d].ins)
-                        and set(inner.outs) <= set(ifaces[d].outs)):
-                    ok = False
-                    self.warnings.append(
-                        f"Definition 7 not applied to '{_short(s)}': one of its ports is "
-                        "connected or hidden inside a component, so the copies cannot be "
-                        "one SI; they run as distinct SIs")
-                    break
-            if not ok:
-                continue
+        for k, sample in shared:
             key_id = self._next_key
             self._next_key += 1
-            keys[key_id] = canonical_results(occurrences[k][0][1])
+            keys[key_id] = canonical_results(sample)
             by_key[k] = key_id
         if not keys:
             return None

@@ -19,11 +19,11 @@ from collections.abc import Iterator, Mapping, MutableMapping
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
-from ..errors import RSError, RSRuntimeError
+from ..errors import RSError
 from ..expressions import Value
 from ._core import ABORT, EMPTY, OK, Binds, Proc, Slot, Watcher
 from ._leaves import pointer
-from ._operators import instance_label
+from ._operators import begin_instance
 from .api import Abort
 
 if TYPE_CHECKING:
@@ -357,18 +357,11 @@ class PyProc(Proc):
         k = self.cx.k
         self.task: asyncio.Task[None] | None = None
         self.results: dict[str, Value] = {}
-        try:
-            env = self.env
-            params = {p: fn(env) for p, fn in bp.arg_fns}
-        except RSRuntimeError as e:
-            self.params = {}
-            k.record_create(self, bp.schema, bp.text, bp.site)
-            k.record_error(self, e.message)
-            self.end(ABORT, {}, "error")
+        self.params: dict[str, Value] = {}
+        params = begin_instance(self)
+        if params is None:
             return
         self.params = params
-        k.record_create(self, bp.schema, instance_label(bp.schema, params), bp.site, params)
-        self.cx.xs.add(bp.schema, self)
         self.ctx = SchemaContext(self)
         self.task = k.spawn_task(self._main(), f"{bp.schema}#{self.id}")
 

@@ -14,26 +14,14 @@ with abort.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 
 from ..errors import RSRuntimeError
 from ..expressions import Value, evaluate, format_value
 from ..syntax import ast as A
+from ..syntax.automaton_table import AutoTrans, automaton_table
 from .core import ABORT, LAZY, OK, TAU, URGENT, Binds, Ctx, Node, State, Step, View, ended
 
 __all__ = ["AutomatonNode"]
-
-
-@dataclass(frozen=True)
-class _Trans:
-    params: tuple[str, ...]
-    guard: A.Expr | None
-    reads: tuple[tuple[str, str | None, A.Expr | None], ...]
-    writes: tuple[tuple[str, A.Expr], ...]
-    sets: tuple[tuple[int, A.Expr], ...]  # result index, value
-    target: str
-    target_args: tuple[A.Expr, ...]
-    tick: bool
 
 
 class AutomatonNode(Node):
@@ -57,28 +45,10 @@ class AutomatonNode(Node):
         # result i of the schema is bound under result_names[i] (instance names)
         self.result_names = tuple(result_names) or declared
         self.needed = needed
-        self.finals: dict[str, int] = {}
-        self.initial: A.StateRef | None = None
-        self.trans: dict[str, list[_Trans]] = {}
-        index = {r: i for i, r in enumerate(declared)}
-        for item in decl.items:
-            if isinstance(item, A.AutoInitial):
-                self.initial = item.state
-            elif isinstance(item, A.AutoFinal):
-                for s in item.states:
-                    self.finals[s] = OK if item.kind == "ok" else ABORT
-            else:
-                reads = tuple((pm.get(a.port, a.port), a.var, a.value)
-                              for a in item.actions if isinstance(a, A.ReadAction))
-                writes = tuple((pm.get(a.port, a.port), a.value)
-                               for a in item.actions if isinstance(a, A.WriteAction))
-                sets = tuple((index[a.name], a.value)
-                             for a in item.actions if isinstance(a, A.SetAction)
-                             and a.name in index)
-                tick = any(isinstance(a, A.TickAction) for a in item.actions)
-                self.trans.setdefault(item.source.name, []).append(_Trans(
-                    item.source.params, item.guard, reads, writes, sets, item.target.name,
-                    item.target.args, tick))
+        table = automaton_table(decl).mapped(lambda e: e, lambda p: pm.get(p, p))
+        self.initial = table.initial
+        self.finals = {s: OK if kind == "ok" else ABORT for s, kind in table.finals.items()}
+        self.trans = table.trans
 
     # ------------------------------------------------------------------ helpers
     def _binds(self, results: tuple[Value | None, ...]) -> Binds:
@@ -107,7 +77,7 @@ class AutomatonNode(Node):
             return [ended(ABORT)]
         return [self._enter(init.name, args, results, params)]
 
-    def _fire(self, t: _Trans, st: State, view: View | None, ctx: Ctx
+    def _fire(self, t: AutoTrans[A.Expr], st: State, view: View | None, ctx: Ctx
               ) -> tuple[State, tuple[tuple[str, Value | None], ...]] | None:
         _, _name, args, results, params = st
         if len(t.params) != len(args):

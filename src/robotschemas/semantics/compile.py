@@ -18,7 +18,7 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 from ..errors import RSStaticError
 from ..expressions import Value, free_names
@@ -345,30 +345,16 @@ class Compiler:
     def _open_scope(self, comps: list[A.Term], ifaces: list[Interface]
                     ) -> dict[int, tuple[A.Term, frozenset[str]]] | None:
         """Find the subterms shared by two or more flattened components; push a scope."""
-        seen_in, occurrences = shared_occurrences(comps, self._shared_keys())
+        shared, warnings = shareable_terms(comps, ifaces, self._shared_keys(),
+                                           self.interface)
+        self.warnings.extend(warnings)
         keys: dict[int, tuple[A.Term, frozenset[str]]] = {}
         by_key: dict[A.Term, int] = {}
-        for k, members in seen_in.items():
-            if len(members) < 2:
-                continue
-            ok = True
-            for d, s in occurrences[k]:
-                inner = self.interface(s)
-                if not (set(inner.ins) <= set(ifaces[d].ins)
-                        and set(inner.outs) <= set(ifaces[d].outs)):
-                    ok = False
-                    self.warnings.append(
-                        f"Definition 7 not applied to '{_short(s)}': one of its ports is "
-                        "connected or hidden inside a component, so the copies cannot be "
-                        "one SI; they run as distinct SIs")
-                    break
-            if not ok:
-                continue
+        for k, sample in shared:
             key_id = self._next_key
             self._next_key += 1
-            sample = occurrences[k][0][1]
-            keys[key_id] = (canonical_results(sample), frozenset(bound_names(
-                canonical_results(sample))))
+            term = canonical_results(sample)
+            keys[key_id] = (term, frozenset(bound_names(term)))
             by_key[k] = key_id
         if not keys:
             return None
@@ -438,6 +424,32 @@ def _recursive_definitions(model: Model) -> frozenset[str]:
 
 
 Occurrences = dict[A.Term, list[tuple[int, A.Term]]]
+
+
+def shareable_terms(comps: list[A.Term], ifaces: list[Interface], outer: set[A.Term],
+                    interface: Callable[[A.Term], Interface]
+                    ) -> tuple[list[tuple[A.Term, A.Term]], list[str]]:
+    """Definition 7 for a new scope over ``comps`` (with interfaces ``ifaces``): the
+    ``(share key, sample occurrence)`` of every subterm that is one SI, and a warning
+    for each subterm left distinct because one of its ports is connected or hidden
+    inside a component (so it is not a port of that component).  The analyser and the
+    kernel both decide sharing here."""
+    seen_in, occurrences = shared_occurrences(comps, outer)
+    shared: list[tuple[A.Term, A.Term]] = []
+    warnings: list[str] = []
+    for k in seen_in:
+        for d, s in occurrences[k]:
+            inner = interface(s)
+            if not (set(inner.ins) <= set(ifaces[d].ins)
+                    and set(inner.outs) <= set(ifaces[d].outs)):
+                warnings.append(
+                    f"Definition 7 not applied to '{_short(s)}': one of its ports is "
+                    "connected or hidden inside a component, so the copies cannot be "
+                    "one SI; they run as distinct SIs")
+                break
+        else:
+            shared.append((k, occurrences[k][0][1]))
+    return shared, warnings
 
 
 def shared_occurrences(comps: list[A.Term], outer: set[A.Term]
