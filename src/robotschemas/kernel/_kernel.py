@@ -113,7 +113,7 @@ class Kernel:
         self.pending: list[Proc] = []
         self.dirty: list[Any] = []  # Definition 7 scopes to normalise
         self.touched: list[Any] = []  # scopes whose reference counts the step changed
-        self.deferred: list[Any] = []  # `#` decisions waiting for the scopes to settle
+        self.deferred: list[Any] = []  # scopes whose ending waits for their normalisation
         self.trace: list[tuple[Any, ...]] = []
         self.outputs: list[tuple[str, Value, float]] = []
         self.errors: list[tuple[int, str]] = []
@@ -338,7 +338,7 @@ class Kernel:
     def settle(self) -> None:
         """Hand every process that ended in this step to its composite (deepest first,
         grouped), normalise the Definition 7 scopes the step touched, and take the ``#``
-        decisions that waited for them."""
+        decisions of the scopes that waited for them."""
         pending = self.pending
         dirty = self.dirty
         deferred = self.deferred
@@ -484,7 +484,7 @@ class Kernel:
 
 def _ready(waiting: list[Any], pending: list[Proc]) -> Any:
     """The deepest of ``waiting`` if no pending end lies deeper (else None): a scope
-    normalises, and a deferred ``#`` decides, only after the ends inside it."""
+    normalises, and a deferred scope decides how it ends, only after the ends inside it."""
     w = max(waiting, key=_depth)
     if not pending or w.depth >= max(p.depth for p in pending):
         return w

@@ -295,13 +295,12 @@ class Transfer(Watcher):
 class ConcProc(Proc):
     """A network, assemblage, ``##`` or ``#`` (``bp.kind``: net, asm, ##, #)."""
 
-    __slots__ = ("comps", "deferred", "slots", "transfers")
+    __slots__ = ("comps", "slots", "transfers")
 
     def start(self) -> None:
         bp = self.bp
         cx = self.cx
         k = cx.k
-        self.deferred: list[Proc] | None = None
         slots = [Slot(n) for n in bp.slot_names]
         self.slots = slots
         inner = cx
@@ -341,14 +340,6 @@ class ConcProc(Proc):
                 self._finish(comps[0].status)
                 return
         elif kind == "#" and ended_now:
-            if self._sharing_unsettled():
-                # a shared SI may still end other parts in this same step: decide
-                # once this scope has normalised (as the analyser does)
-                if self.deferred is None:
-                    self.deferred = []
-                    self.cx.k.deferred.append(self)
-                self.deferred.extend(ended_now)
-                return
             # a part killed from another context (KILLED) did not end of its own accord;
             # if only such parts ended, that kill ended the whole too
             own = [c for c in ended_now if c.status != KILLED]
@@ -367,21 +358,6 @@ class ConcProc(Proc):
         else:
             self._finish(ABORT)
 
-    def _sharing_unsettled(self) -> bool:
-        """Is this process a Definition 7 scope that still has to normalise this step?
-
-        Like the analyser, a scope decides its own ``#`` after it has normalised (a
-        shared SI it creates now may end in this same step); a ``#`` nested inside a
-        scope's component decides at once, before the scope normalises."""
-        dirty = self.cx.k.dirty
-        return bool(dirty) and self in dirty
-
-    def resettle(self) -> None:
-        """Take the decision deferred by :meth:`_settle`, once the scopes have settled."""
-        ended, self.deferred = self.deferred or [], None
-        if not self.status:
-            self._settle(ended)
-
     def _finish(self, status: int) -> None:
         """End with ``status``, killing every component still running."""
         if any(not c.status for c in self.comps):
@@ -399,9 +375,6 @@ class ConcProc(Proc):
         return {}
 
     def children_ended(self, children: list[Proc]) -> None:
-        if self.deferred is not None:  # same step as the deferred ends
-            children = self.deferred + children
-            self.deferred = []
         if not self.status:
             self._settle(children)
 

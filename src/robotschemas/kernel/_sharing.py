@@ -61,7 +61,7 @@ class Entry:
 class ScopeProc(ConcProc):
     """A concurrent composition that owns a table of shared SIs."""
 
-    __slots__ = ("comp_cx", "comp_ports", "dirty", "fresh", "table", "touched")
+    __slots__ = ("comp_cx", "comp_ports", "deferred", "dirty", "fresh", "table", "touched")
 
     def _setup(self, inner: Ctx) -> None:
         self.table: dict[object, Entry] = {}
@@ -70,6 +70,7 @@ class ScopeProc(ConcProc):
         self.fresh: list[RefProc] = []  # activations not normalised yet
         self.dirty = False
         self.touched = False
+        self.deferred: list[Proc] | None = None  # ends waiting for the normalisation
 
     def _cx(self, i: int, inner: Ctx, ports: dict[str, Slot]) -> Ctx:
         shares = dict(inner.shares)
@@ -91,6 +92,34 @@ class ScopeProc(ConcProc):
     def activate(self, ref: RefProc) -> None:
         self.fresh.append(ref)
         self.mark()
+
+    # ------------------------------------------------------------- settling
+    def _settle(self, ended_now: list[Proc]) -> None:
+        """A ``#`` scope decides how it ends only after it has normalised, as the
+        analyser does: a shared SI it creates in this step may end other parts in this
+        same step, and which parts end together decides a ``#`` (``(NULL # ABORT) #
+        ABORT``, whose two ABORTs are one SI, ends abort).  Until then the parts that
+        ended wait in ``deferred``; ``Kernel.settle`` calls :meth:`resettle` once the
+        scope has normalised and the ends inside it are in.  Networks and ``##`` decide
+        at once: deferring them too made random runs disagree with the analyser."""
+        if self.bp.kind == "#" and self.dirty and ended_now and not self.status:
+            if self.deferred is None:
+                self.deferred = []
+                self.cx.k.deferred.append(self)
+            self.deferred.extend(ended_now)
+            return
+        ConcProc._settle(self, ended_now)
+
+    def children_ended(self, children: list[Proc]) -> None:
+        if self.deferred:  # parts that ended earlier in this same step
+            children = self.deferred + children
+            self.deferred = []
+        ConcProc.children_ended(self, children)
+
+    def resettle(self) -> None:
+        ended, self.deferred = self.deferred or [], None
+        if not self.status:
+            self._settle(ended)
 
     # ----------------------------------------------------------- normalising
     def normalise(self) -> None:
