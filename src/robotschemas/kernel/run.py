@@ -11,7 +11,6 @@ Examples
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -139,10 +138,7 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
         raise RSError("the time scale must be positive")
     text = program if isinstance(program, str) else source
     prog = parse_program(program, file or "<input>") if isinstance(program, str) else program
-    model, target = resolve_target(prog, name, term)
-    if name is not None and isinstance(target, A.Instance) and not target.results:
-        # a definition run by name reports the results it declares (``Trip <d> = ...``)
-        target = dataclasses.replace(target, results=model.schemas[name].result_names)
+    model, target = resolve_target(prog, name, term, results=True)
     sset = _schema_set(schemas)
     plan = compile_plan(model, target, sset.schemas)
     scripted = []

@@ -284,10 +284,13 @@ def _status(ts: State) -> int:
     return RUNNING
 
 
-def resolve_target(program: A.Program, name: str | None, expr: str | None
-                   ) -> tuple[Model, A.Term]:
+def resolve_target(program: A.Program, name: str | None, expr: str | None, *,
+                   results: bool = False) -> tuple[Model, A.Term]:
     """The checked model of ``program`` and the term to explore: definition ``name``
-    (which must take no parameters) or the text ``expr``."""
+    (which must take no parameters) or the text ``expr``.  With ``results``, a
+    definition is instantiated with the results it declares (``Trip <d> = ...`` as
+    ``Trip<d>``), so that they are reported; analysis leaves them out, as nothing
+    outside the term reads them."""
     result = check_program(program)
     if not result.ok:
         raise RSStaticError(result.errors)
@@ -310,7 +313,7 @@ def resolve_target(program: A.Program, name: str | None, expr: str | None
         example = f"{name}[{', '.join('1' for _ in info.params)}]"
         raise RSError(f"'{name}' takes parameters ({', '.join(info.params)}); "
                       f"explore an instance with -e '{example}'")
-    return model, A.Instance(name)
+    return model, A.Instance(name, results=info.result_names if results else ())
 
 
 def explore_term(program: A.Program | str, expr: str, **options: object) -> Exploration:
