@@ -22,9 +22,13 @@ from typing import Any
 
 from ..errors import Diagnostic, RSStaticError
 from ..expressions import Value
-from ..semantics.compile import canonical_results, free_vars, share_key, shareable_terms
+from ..semantics.compile import (
+    canonical_results,
+    free_vars,
+    shareable_terms,
+    shared_reference,
+)
 from ..syntax import ast as A
-from ..syntax.check import bound_names
 from ..syntax.interface import Interface, concurrent_parts, is_concurrent, term_interface, wire
 from ..syntax.model import Model
 from ..syntax.printer import format_term
@@ -358,20 +362,12 @@ class _Compiler:
         return keys
 
     def _shared_ref(self, t: A.Term) -> BP | None:
-        if not self._scopes:
+        found = shared_reference(t, self._scopes, self._compiling)
+        if found is None:
             return None
-        k = share_key(t)
-        for scope_id, by_key in self._scopes:  # the outermost scope that shares t wins
-            key_id = by_key.get(k)
-            if key_id is None or key_id in self._compiling:
-                continue
-            if isinstance(t, A.Instance | A.Primitive):
-                result_map = tuple((f"__r{i}", r) for i, r in enumerate(t.results))
-            else:
-                result_map = tuple((n, n) for n in sorted(bound_names(t)))
-            return RefBP(_sharing.RefProc, scope_id, key_id, tuple(sorted(free_vars(t))),
-                         result_map, _short(t))
-        return None
+        scope_id, key_id, result_map = found
+        return RefBP(_sharing.RefProc, scope_id, key_id, tuple(sorted(free_vars(t))),
+                     result_map, _short(t))
 
 
 def _component_label(t: A.Term, i: int) -> str:

@@ -370,24 +370,16 @@ class Compiler:
 
     def _shared_ref(self, t: A.Term, rename: dict[str, str], needed: frozenset[str]
                     ) -> Node | None:
-        if not self._scopes:
+        found = shared_reference(t, self._scopes, self._compiling)
+        if found is None:
             return None
-        k = share_key(t)
-        for scope_id, by_key in self._scopes:  # the outermost scope that shares t wins
-            key_id = by_key.get(k)
-            if key_id is None or key_id in self._compiling:
-                continue
-            if isinstance(t, A.Instance | A.Primitive):
-                result_map = tuple((f"__r{i}", r) for i, r in enumerate(t.results))
-            else:
-                result_map = tuple((n, n) for n in sorted(bound_names(t)))
-            wants = self._key_needs.setdefault(key_id, set())
-            wants.update(theirs for theirs, mine in result_map if mine in needed)
-            iface = self.interface(t)
-            return SharedRef(scope_id, key_id, tuple(sorted(free_vars(t))), result_map,
-                             needed, tuple(rename.get(p, p) for p in iface.ins),
-                             tuple(rename.get(p, p) for p in iface.outs))
-        return None
+        scope_id, key_id, result_map = found
+        wants = self._key_needs.setdefault(key_id, set())
+        wants.update(theirs for theirs, mine in result_map if mine in needed)
+        iface = self.interface(t)
+        return SharedRef(scope_id, key_id, tuple(sorted(free_vars(t))), result_map,
+                         needed, tuple(rename.get(p, p) for p in iface.ins),
+                         tuple(rename.get(p, p) for p in iface.outs))
 
 
 def _recursive_definitions(model: Model) -> frozenset[str]:
@@ -424,6 +416,27 @@ def _recursive_definitions(model: Model) -> frozenset[str]:
 
 
 Occurrences = dict[A.Term, list[tuple[int, A.Term]]]
+
+
+ResultMap = tuple[tuple[str, str], ...]
+
+
+def shared_reference(t: A.Term, scopes: list[tuple[int, dict[A.Term, int]]],
+                     compiling: set[int]) -> tuple[int, int, ResultMap] | None:
+    """Whether ``t`` is an occurrence of a shared SI of one of the open ``scopes``
+    (outermost first; a key being compiled is not a reference to itself): its scope
+    id, key id and result map (the SI's result name, the name here)."""
+    k = share_key(t)
+    for scope_id, by_key in scopes:  # the outermost scope that shares t wins
+        key_id = by_key.get(k)
+        if key_id is None or key_id in compiling:
+            continue
+        if isinstance(t, A.Instance | A.Primitive):
+            result_map = tuple((f"__r{i}", r) for i, r in enumerate(t.results))
+        else:
+            result_map = tuple((n, n) for n in sorted(bound_names(t)))
+        return scope_id, key_id, result_map
+    return None
 
 
 def shareable_terms(comps: list[A.Term], ifaces: list[Interface], outer: set[A.Term],
