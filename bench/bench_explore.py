@@ -268,8 +268,9 @@ def child(family: str, n: int) -> int:
 
     ``cpu``/``seconds``: CPU and wall seconds of the search alone (``explore``), as the
     explorer reports them; ``prep``: parse, check and compile (CPU seconds)."""
+    from robotschemas.loader import resolve_target
     from robotschemas.semantics.compile import Compiler
-    from robotschemas.semantics.explore import explore, resolve_target
+    from robotschemas.semantics.explore import explore
     from robotschemas.syntax.parser import parse_program
 
     fam = FAMILIES[family]
@@ -495,7 +496,7 @@ def profile(family: str, n: int, top: int = 25) -> int:
     import cProfile
     import pstats
 
-    from robotschemas.semantics.explore import explore_term
+    from robotschemas.loader import explore_term
 
     fam = FAMILIES[family]
     text, term = fam.rs(n)

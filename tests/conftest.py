@@ -36,3 +36,14 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "dev"))
+
+
+def campaign_count(small: int) -> int:
+    """How many cases a ``slow`` campaign runs: ``small`` (what ``make test`` and CI
+    run) times the environment variable ``RS_CAMPAIGN_SCALE`` (default 1), so
+    ``RS_CAMPAIGN_SCALE=50 pytest -m slow`` runs the full campaigns."""
+    try:
+        scale = float(os.environ.get("RS_CAMPAIGN_SCALE", "1"))
+    except ValueError:
+        scale = 1.0
+    return max(1, int(small * scale))

@@ -25,8 +25,8 @@ from .algebra.laws import LAWS
 from .algebra.report import summary_counts, verdict_word
 from .cli.syntax_cmds import definition_summary
 from .equivalence import compare
+from .loader import explore_definition, explore_term
 from .semantics.analysis import analyse
-from .semantics.explore import explore_definition, explore_term
 from .syntax.check import check_program
 from .syntax.parser import parse_program
 from .viz.dot import lts_to_dot, render_svg

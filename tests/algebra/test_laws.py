@@ -9,7 +9,7 @@ from robotschemas.algebra.checker import check_law
 from robotschemas.algebra.family import instantiate_member, members
 from robotschemas.algebra.laws import LAWS, METAVARIABLES, find_law
 from robotschemas.equivalence import replay
-from robotschemas.semantics.explore import explore_term
+from robotschemas.loader import explore_term
 from robotschemas.syntax import ast as A
 from robotschemas.syntax.check import check_program
 from robotschemas.syntax.parser import parse_program, parse_term

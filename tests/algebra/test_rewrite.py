@@ -8,7 +8,7 @@ from robotschemas.algebra import verified
 from robotschemas.algebra.rewrite import RULES, normalize, unused_rules
 from robotschemas.equivalence import compare
 from robotschemas.errors import RSError
-from robotschemas.semantics.explore import explore_term
+from robotschemas.loader import explore_term
 from robotschemas.strategies import closed_terms
 from robotschemas.syntax import ast as A
 from robotschemas.syntax.parser import parse_program, parse_term
@@ -69,8 +69,8 @@ def test_every_rewrite_step_preserves_strong_bisimilarity(t: A.Term) -> None:
 
 def _shares(text: str) -> bool:
     """Whether Definition 7 identifies two subterms of the term (a sharing scope)."""
+    from robotschemas.loader import resolve_target
     from robotschemas.semantics.compile import Compiler
-    from robotschemas.semantics.explore import resolve_target
 
     model, term = resolve_target(parse_program(PROGRAM), None, text)
     compiler = Compiler(model)

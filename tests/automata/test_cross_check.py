@@ -22,8 +22,8 @@ from hypothesis import strategies as st
 from robotschemas.automata import Unsupported, pa_to_lts, term_automaton
 from robotschemas.equivalence import compare, disjoint_union, naive_strong
 from robotschemas.errors import RSLimitError
+from robotschemas.loader import explore_term
 from robotschemas.semantics.analysis import trace_possible
-from robotschemas.semantics.explore import explore_term
 from robotschemas.semantics.lts import LTS
 from robotschemas.strategies import closed_terms
 from robotschemas.syntax import ast as A

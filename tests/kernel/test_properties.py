@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robotschemas.kernel import conforms, run, schema
+from robotschemas.loader import explore_term
 from robotschemas.semantics.analysis import trace_possible
-from robotschemas.semantics.explore import explore_term
 from robotschemas.strategies import closed_terms
 from robotschemas.syntax import ast as A
 from robotschemas.syntax.interface import term_interface

@@ -13,7 +13,8 @@ from collections import deque
 from collections.abc import Iterable, Mapping, Sequence
 
 from robotschemas.equivalence import compare
-from robotschemas.semantics.explore import Exploration, explore_term
+from robotschemas.loader import explore_term
+from robotschemas.semantics.explore import Exploration
 from robotschemas.semantics.lts import ABORT, LTS, OK, RUNNING, TAU, TICK
 
 __all__ = [

@@ -18,8 +18,8 @@ from hypothesis import assume, given, note, settings
 from hypothesis import strategies as st
 
 from robotschemas.errors import RSError, RSRuntimeError
+from robotschemas.loader import explore_definition
 from robotschemas.semantics.analysis import analyse, parse_trace, trace_possible
-from robotschemas.semantics.explore import explore_definition
 from robotschemas.semantics.lts import ABORT, LTS, OK, RUNNING, TAU, TICK
 from robotschemas.syntax.check import check_program
 from robotschemas.syntax.parser import parse_program

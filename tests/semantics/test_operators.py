@@ -24,8 +24,8 @@ from __future__ import annotations
 
 import pytest
 
+from robotschemas.loader import explore_definition
 from robotschemas.semantics.analysis import analyse, trace_possible
-from robotschemas.semantics.explore import explore_definition
 
 from .helpers import assert_lts, explore, lts, strongly_equal
 

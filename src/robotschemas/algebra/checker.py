@@ -34,8 +34,9 @@ from typing import Any
 
 from ..equivalence import compare
 from ..errors import RSError
+from ..loader import resolve_target
 from ..semantics.compile import Compiler
-from ..semantics.explore import Exploration, explore, resolve_target
+from ..semantics.explore import Exploration, explore
 from ..syntax import ast as A
 from ..syntax.parser import parse_program, parse_term
 from ..syntax.printer import format_expr, format_term

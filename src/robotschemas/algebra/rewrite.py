@@ -30,8 +30,9 @@ from dataclasses import dataclass, field
 
 from ..equivalence import compare
 from ..errors import RSError
+from ..loader import resolve_target
 from ..semantics.compile import Compiler
-from ..semantics.explore import explore, resolve_target
+from ..semantics.explore import explore
 from ..syntax import ast as A
 from ..syntax.parser import parse_term
 from ..syntax.printer import format_term

@@ -123,7 +123,7 @@ def cmd_laws(args: argparse.Namespace) -> int:
 
 def cmd_simplify(args: argparse.Namespace) -> int:
     from ..algebra.rewrite import normalize, unused_rules
-    from ..semantics.explore import resolve_target
+    from ..loader import resolve_target
     from ..syntax.printer import format_term
 
     if (args.name is None) == (args.expr is None):

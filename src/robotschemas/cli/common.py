@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 from ..errors import Diagnostic, RSSyntaxError, render_diagnostic
+from ..loader import translate
 from ..syntax import ast as A
 from ..syntax.check import CheckResult, check_program
 from ..syntax.parser import parse_program
@@ -56,10 +58,18 @@ def print_diagnostics(diags: list[Diagnostic], source: str | None) -> None:
         sys.stderr.write(render_diagnostic(d, source) + "\n")
 
 
-def load(path: str, *, require_clean: bool = True, quiet: bool = False) -> Loaded:
-    """Read, parse and check ``path``; on errors print them and stop with code 2."""
-    source = read_text(path)
+def load(path: str, *, require_clean: bool = True, quiet: bool = False,
+         options: Mapping[str, Any] | None = None) -> Loaded:
+    """Read, parse and check ``path`` (through its front end, if its suffix has one,
+    with ``options``); on errors print them and stop with code 2."""
+    original = read_text(path)
     name = "<stdin>" if path == "-" else path
+    try:
+        source = translate(name, original, options)
+    except RSSyntaxError as e:
+        if not quiet:
+            print_diagnostics([e.diagnostic], original)
+        raise CommandError("", 2) from None
     try:
         program = parse_program(source, name)
     except RSSyntaxError as e:

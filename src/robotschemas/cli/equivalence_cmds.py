@@ -113,7 +113,7 @@ def cmd_equal(args: argparse.Namespace) -> int:
 def _equal_algebraic(args: argparse.Namespace,
                      ops: list[tuple[str | None, str | None, str]]) -> int:
     from ..algebra.rewrite import normalize
-    from ..semantics.explore import resolve_target
+    from ..loader import resolve_target
     from ..syntax.printer import format_term
     from .common import load
 

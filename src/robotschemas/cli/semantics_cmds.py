@@ -9,9 +9,10 @@ from contextlib import contextmanager
 from typing import Any
 
 from ..errors import RSError, RSStaticError
+from ..loader import resolve_target
 from ..semantics.analysis import analyse, parse_trace, stuck_states
 from ..semantics.compile import Compiler
-from ..semantics.explore import Exploration, Progress, explore, resolve_target
+from ..semantics.explore import Exploration, Progress, explore
 from ..semantics.lts import ABORT, OK
 from .common import CommandError, at_least_one, emit_json, load, print_diagnostics
 

@@ -34,9 +34,9 @@ from typing import Any
 
 from ..errors import RSRuntimeError
 from ..expressions import Value, format_value
+from ..loader import resolve_target
 from ..semantics.compile import Compiler
 from ..semantics.core import ENDED, LAZY, TAU, Ctx, Node, State
-from ..semantics.explore import resolve_target
 from ..semantics.lts import OK, TICK
 from ..semantics.sequential import ZeroTimeLoop
 from ..syntax import ast as A

@@ -20,7 +20,7 @@ from typing import Any
 
 from ..errors import RSError, RSSyntaxError
 from ..expressions import Value, evaluate, format_value
-from ..semantics.explore import resolve_target
+from ..loader import resolve_target
 from ..syntax import ast as A
 from ..syntax.parser import parse_expr, parse_program
 from ..syntax.printer import format_term

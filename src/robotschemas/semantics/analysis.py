@@ -15,7 +15,7 @@ where the unexplored part could change them.
 
 Examples
 --------
->>> from .explore import explore_term
+>>> from robotschemas.loader import explore_term
 >>> a = analyse(explore_term("port p, q", "IN[p]<v> : OUT[q, v] ; INF", timed=False))
 >>> a.can_succeed, a.can_get_stuck, a.must_terminate, a.stuck_trace
 (False, True, False, ['p?0', 'tau', 'tau', 'p?0', 'q!0'])

@@ -12,8 +12,8 @@ answer computed from it inconclusive (never a result).
 
 Examples
 --------
->>> from ..syntax.parser import parse_program
->>> r = explore_term(parse_program("port a, b"), "IN[a]<v> : OUT[b, v]", timed=False)
+>>> from robotschemas.loader import explore_term
+>>> r = explore_term("port a, b", "IN[a]<v> : OUT[b, v]", timed=False)
 >>> r.lts.num_states, sorted(r.lts.labels)
 (18, ['a?0', 'a?1', 'b!0', 'b!1', 'tau'])
 """
@@ -29,18 +29,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import RSError, RSRuntimeError, RSStaticError, Span
+from ..errors import RSRuntimeError, Span
 from ..expressions import Value, format_value
-from ..syntax import ast as A
-from ..syntax.check import check_program
 from ..syntax.model import Model
-from ..syntax.parser import parse_term
 from .compile import Compiler
 from .core import ENDED, LAZY, TAU, Ctx, Node, State
 from .lts import ABORT, LTS, OK, RUNNING, TICK
 from .sequential import ZeroTimeLoop
 
-__all__ = ["Exploration", "explore", "explore_definition", "explore_term", "resolve_target"]
+__all__ = ["CREATING", "DEEP", "Exploration", "explore"]
 
 RootState = tuple[State, tuple[Value | None, ...]]
 DEEP = "a state is nested too deeply to expand (an unbounded recursion)"
@@ -282,57 +279,3 @@ def _status(ts: State) -> int:
     if ts[0] is ENDED:
         return OK if ts[1] == OK else ABORT
     return RUNNING
-
-
-def resolve_target(program: A.Program, name: str | None, expr: str | None, *,
-                   results: bool = False) -> tuple[Model, A.Term]:
-    """The checked model of ``program`` and the term to explore: definition ``name``
-    (which must take no parameters) or the text ``expr``.  With ``results``, a
-    definition is instantiated with the results it declares (``Trip <d> = ...`` as
-    ``Trip<d>``), so that they are reported; analysis leaves them out, as nothing
-    outside the term reads them."""
-    result = check_program(program)
-    if not result.ok:
-        raise RSStaticError(result.errors)
-    model = result.model
-    if expr is not None:
-        term = parse_term(expr, "<-e>")
-        wrapped = A.Program((*program.statements, A.Definition(A.Head("__term__"), term)))
-        check = check_program(wrapped)
-        errors = [d for d in check.errors if d.span.file == "<-e>" or d.span.line == 0]
-        if errors:
-            raise RSStaticError(errors)
-        return check.model, term
-    if name is None:
-        raise RSError("give a definition name or a term with -e")
-    info = model.schemas.get(name)
-    if info is None:
-        known = ", ".join(model.definitions()[:12])
-        raise RSError(f"'{name}' is not defined in this file (definitions: {known})")
-    if info.params:
-        example = f"{name}[{', '.join('1' for _ in info.params)}]"
-        raise RSError(f"'{name}' takes parameters ({', '.join(info.params)}); "
-                      f"explore an instance with -e '{example}'")
-    return model, A.Instance(name, results=info.result_names if results else ())
-
-
-def explore_term(program: A.Program | str, expr: str, **options: object) -> Exploration:
-    """Explore the term ``expr`` in the context of ``program`` (text or parsed)."""
-    from ..syntax.parser import parse_program
-
-    prog = parse_program(program) if isinstance(program, str) else program
-    model, term = resolve_target(prog, None, expr)
-    compiler = Compiler(model)
-    node = compiler.term(term)
-    return explore(node, model, compiler=compiler, **options)  # type: ignore[arg-type]
-
-
-def explore_definition(program: A.Program | str, name: str, **options: object) -> Exploration:
-    """Explore definition ``name`` of ``program``."""
-    from ..syntax.parser import parse_program
-
-    prog = parse_program(program) if isinstance(program, str) else program
-    model, term = resolve_target(prog, name, None)
-    compiler = Compiler(model)
-    node = compiler.term(term)
-    return explore(node, model, compiler=compiler, **options)  # type: ignore[arg-type]
