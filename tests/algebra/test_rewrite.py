@@ -75,7 +75,7 @@ def _shares(text: str) -> bool:
     model, term = resolve_target(parse_program(PROGRAM), None, text)
     compiler = Compiler(model)
     compiler.term(term)
-    return compiler._scope_counter > 0
+    return compiler.lowering.scope_count > 0
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))

@@ -1,14 +1,12 @@
-"""Compile a checked RS term into the blueprints the kernel instantiates.
+"""Build the blueprints the kernel instantiates from the lowered form of a term.
 
-The static decisions are the analyser's (``semantics/compile.py``) and are made the same
-way, from the same helpers: interfaces and wiring come from ``syntax.interface.wire``;
-Definition 7 scopes flatten nested concurrent compositions and share the subterms that
-occur in two or more flattened components (compared by ``share_key``, port-compatible
-only); a shared subterm becomes a reference at every occurrence, the outermost scope
-winning.  Bodies of defined schemas are compiled once per schema, outside every scope
-(sharing never crosses an instance boundary).  Ports are resolved at run time through
-dictionaries, so a body needs no renaming: an instance maps its schema's declared ports
-to the slots its context gives it.
+Every static decision (interfaces, wiring, needed bindings, Definition 7 scopes and
+references, renaming at instance boundaries) is taken once by the lowering pass
+(``semantics/lower.py``), which the analyser's node builder consumes too.  This module
+maps each lowered part to its blueprint: the process class that runs it and what it
+needs at run time (compiled expressions, trace sites).  Ports are resolved at run time
+through dictionaries, so a body needs no renaming: an instance maps its schema's
+declared ports to the slots its context gives it.
 
 Every basic schema the target can reach must be runnable: an ``automaton`` block or a
 Python implementation.  An abstract one is reported here, before the run.
@@ -22,16 +20,10 @@ from typing import Any
 
 from ..errors import Diagnostic, RSStaticError
 from ..expressions import Value, format_value
-from ..semantics.compile import (
-    canonical_results,
-    free_vars,
-    shareable_terms,
-    shared_reference,
-)
+from ..semantics import lower as L
 from ..syntax import ast as A
-from ..syntax.interface import Interface, concurrent_parts, is_concurrent, term_interface, wire
+from ..syntax.check import bound_names
 from ..syntax.model import Model
-from ..syntax.printer import format_term
 from . import _automaton, _leaves, _operators, _python, _sharing
 from ._fastexpr import Compiled, compile_expr
 from .api import SchemaImpl
@@ -64,10 +56,14 @@ class LeafBP(BP):
 
 
 class SeqBP(BP):
-    __slots__ = ("cls", "left", "op", "right")
+    """``P ; Q`` or ``P : Q``; ``keep``: P's bindings its context reads (when none, the
+    sequence hands over to Q once P has ended)."""
 
-    def __init__(self, cls: type, op: str, left: BP, right: BP) -> None:
-        self.cls, self.op, self.left, self.right = cls, op, left, right
+    __slots__ = ("cls", "keep", "left", "op", "right")
+
+    def __init__(self, cls: type, op: str, left: BP, right: BP,
+                 keep: frozenset[str] = frozenset()) -> None:
+        self.cls, self.op, self.left, self.right, self.keep = cls, op, left, right, keep
 
 
 class LoopBP(BP):
@@ -102,16 +98,17 @@ class InstBP(BP):
     """An instance of a named schema: defined (a body), automaton or Python."""
 
     __slots__ = ("arg_fns", "args", "auto", "bodies", "cls", "impl", "kind", "params",
-                 "port_map", "result_map", "schema", "site", "text")
+                 "port_map", "recursive", "result_map", "schema", "site", "text")
 
     def __init__(self, cls: type, schema: str, kind: str, params: tuple[str, ...],
                  args: tuple[A.Expr, ...], port_map: tuple[tuple[str, str], ...],
                  result_map: tuple[tuple[str, str], ...], text: str, site: int,
                  bodies: dict[str, BP | None], impl: SchemaImpl | None = None,
-                 auto: Any = None) -> None:
+                 auto: Any = None, recursive: bool = False) -> None:
         self.cls, self.schema, self.kind, self.params, self.args = cls, schema, kind, params, args
         self.port_map, self.result_map, self.text, self.site = port_map, result_map, text, site
         self.bodies, self.impl, self.auto = bodies, impl, auto
+        self.recursive = recursive  # a definition that can reach itself (zero-time limit)
         self.arg_fns = tuple(zip(params, (compile_expr(a) for a in args), strict=True))
 
     @property
@@ -146,16 +143,22 @@ class Plan:
 
 
 def compile_plan(model: Model, term: A.Term, impls: Mapping[str, SchemaImpl]) -> Plan:
-    """Compile ``term`` (checked against ``model``) with the Python ``impls``.
+    """Lower ``term`` (checked against ``model``) and build its blueprints with the
+    Python ``impls``.
 
     Raises :class:`RSStaticError` listing every basic schema the term can reach that
     has no implementation, and every Python implementation that disagrees with its
     declaration.
     """
-    c = _Compiler(model, impls)
-    root = c.term(term)
+    low = L.Lowering(model)
+    lowered = low.lower(term, frozenset(bound_names(term)))
+    c = _Builder(model, impls, low)
+    for part in low.reachable(lowered):  # report every schema that cannot run, once
+        if isinstance(part, L.Inst) and part.kind in ("basic", "automaton"):
+            c.check_impl(part)
     if c.errors:
         raise RSStaticError(c.errors)
+    root = c.build(lowered)
     for name, impl in sorted(impls.items()):
         info = model.schemas.get(name)
         if info is None:
@@ -164,120 +167,92 @@ def compile_plan(model: Model, term: A.Term, impls: Mapping[str, SchemaImpl]) ->
         elif info.kind in ("defined", "restriction"):
             c.warnings.append(f"'{name}' is defined in RS; its Python implementation "
                               f"({impl.where}) is not used")
-    iface = term_interface(term, model)
-    return Plan(model, root, iface.ins, iface.outs, c.base_env, c.sites, c.warnings)
+    return Plan(model, root, lowered.ins, lowered.outs, low.base_env, c.sites,
+                [*low.warnings, *c.warnings])
 
 
-class _Compiler:
-    def __init__(self, model: Model, impls: Mapping[str, SchemaImpl]) -> None:
+class _Builder:
+    def __init__(self, model: Model, impls: Mapping[str, SchemaImpl],
+                 low: L.Lowering) -> None:
         self.model = model
         self.impls = impls
-        self.base_env: dict[str, Value] = dict(model.enum_constants)
+        self.low = low
         self.bodies: dict[str, BP | None] = {}
+        self.autos: dict[str, _automaton.AutoProgram] = {}
         self.sites: list[str] = []
         self.errors: list[Diagnostic] = []
         self.warnings: list[str] = []
         self._reported: set[str] = set()
-        self._scopes: list[tuple[int, dict[A.Term, int]]] = []
-        self._compiling: set[int] = set()
-        self._next_key = 0
-        self._scope_counter = 0
 
     def site(self, text: str) -> int:
         self.sites.append(text)
         return len(self.sites) - 1
 
-    def interface(self, t: A.Term) -> Interface:
-        return term_interface(t, self.model)
+    # ------------------------------------------------------------------- parts
+    def build(self, n: L.Lowered) -> BP:
+        if isinstance(n, L.Leaf):
+            return self._leaf(n)
+        if isinstance(n, L.Inst):
+            return self._instance(n)
+        if isinstance(n, L.Seq):
+            return SeqBP(_operators.SeqProc, n.op, self.build(n.left), self.build(n.right),
+                         n.keep)
+        if isinstance(n, L.Loop):
+            cls = _operators.AsyncLoopProc if n.op == "::" else _operators.SyncLoopProc
+            return LoopBP(cls, n.op, self.build(n.left), self.build(n.right))
+        if isinstance(n, L.Conc):
+            return self._concurrent(n)
+        assert isinstance(n, L.Ref)
+        return RefBP(_sharing.RefProc, n.scope_id, n.key_id, n.fv, n.result_map, n.text)
 
-    # ------------------------------------------------------------------- terms
-    def term(self, t: A.Term, nested: bool = False) -> BP:
-        ref = self._shared_ref(t)
-        if ref is not None:
-            return ref
-        if isinstance(t, A.Primitive):
-            return self._primitive(t)
-        if isinstance(t, A.Instance):
-            return self._instance(t)
-        if isinstance(t, A.Compose) and t.op in (";", ":"):
-            return SeqBP(_operators.SeqProc, t.op, self.term(t.left), self.term(t.right))
-        if isinstance(t, A.Compose) and t.op in ("::", ":;"):
-            cls = _operators.AsyncLoopProc if t.op == "::" else _operators.SyncLoopProc
-            return LoopBP(cls, t.op, self.term(t.left), self.term(t.right))
-        if is_concurrent(t):
-            return self._concurrent(t, nested)
-        raise TypeError(f"not a term: {t!r}")
+    def _leaf(self, n: L.Leaf) -> BP:
+        site = self.site(n.text)
+        prim = n.prim
+        cls = {"NULL": _leaves.NullProc, "STOP": _leaves.NullProc,
+               "ABORT": _leaves.AbortProc, "INF": _leaves.InfProc, "RAN": _leaves.RanProc,
+               "IN": _leaves.InProc, "OUT": _leaves.OutProc, "DELAY": _leaves.DelayProc
+               }.get(prim, _leaves.ExistsProc)
+        return LeafBP(cls, prim, n.text, site, port=n.port, var=n.var, expr=n.expr,
+                      target=n.target)
 
-    def _primitive(self, t: A.Primitive) -> BP:
-        text = format_term(t)
-        site = self.site(text)
-        name = t.name
-        var = t.results[0] if t.results else None
-        if name in ("NULL", "STOP"):
-            return LeafBP(_leaves.NullProc, name, text, site)
-        if name == "ABORT":
-            return LeafBP(_leaves.AbortProc, name, text, site)
-        if name == "INF":
-            return LeafBP(_leaves.InfProc, name, text, site)
-        if name == "RAN":
-            return LeafBP(_leaves.RanProc, name, text, site)
-        if name in ("IN", "OUT"):
-            port = t.args[0]
-            assert isinstance(port, A.Var)
-            if name == "IN":
-                return LeafBP(_leaves.InProc, name, text, site, port=port.name, var=var)
-            return LeafBP(_leaves.OutProc, name, text, site, port=port.name, expr=t.args[1])
-        if name == "DELAY":
-            return LeafBP(_leaves.DelayProc, name, text, site, expr=t.args[0])
-        target = t.args[0]
-        assert isinstance(target, A.Var)
-        return LeafBP(_leaves.ExistsProc, name, text, site, var=var, target=target)
-
-    def _instance(self, t: A.Instance) -> BP:
-        info = self.model.schemas[t.name]
-        ins = t.ins if t.ins is not None else info.ins
-        outs = t.outs if t.outs is not None else info.outs
-        port_map = tuple((*zip(info.ins, ins, strict=False), *zip(info.outs, outs,
-                                                                  strict=False)))
-        result_map = tuple(zip(info.result_names, t.results, strict=False))
-        args = _ordered_args(t, info.params)
-        text = format_term(A.Instance(t.name, t.args))
-        site = self.site(text)
+    def _instance(self, n: L.Inst) -> BP:
+        site = self.site(n.text)
 
         def make(cls: type, kind: str, impl: SchemaImpl | None = None,
                  auto: Any = None) -> InstBP:
-            return InstBP(cls, t.name, kind, info.params, args, port_map, result_map, text,
-                          site, self.bodies, impl, auto)
+            return InstBP(cls, n.schema, kind, n.params, n.args, n.port_map, n.result_map,
+                          n.text, site, self.bodies, impl, auto, n.recursive)
 
-        if info.kind in ("defined", "restriction"):
-            if t.name not in self.bodies:
-                self.bodies[t.name] = None  # recursion: the body is being compiled
-                saved, self._scopes = self._scopes, []
-                try:
-                    body_term = info.body
-                    assert body_term is not None
-                    self.bodies[t.name] = self.term(body_term)
-                finally:
-                    self._scopes = saved
+        if n.kind in ("defined", "restriction"):
+            if n.schema not in self.bodies:
+                self.bodies[n.schema] = None  # recursion: the body is being built
+                self.bodies[n.schema] = self.build(self.low.body(n.schema))
             return make(_operators.InstanceProc, "defined")
-        impl = self.impls.get(t.name)
-        if info.kind == "automaton":
-            assert isinstance(info.statement, A.AutomatonDecl)
-            if impl is not None:
-                self._error(t.name, f"schema '{t.name}' has an automaton block and a "
-                            f"Python implementation ({impl.where}); keep one",
-                            info.statement)
-            auto = _automaton.AutoProgram(info.statement)
+        if n.kind == "automaton":
+            assert isinstance(n.statement, A.AutomatonDecl)
+            auto = self.autos.get(n.schema)
+            if auto is None:
+                auto = self.autos[n.schema] = _automaton.AutoProgram(n.statement)
             return make(_automaton.AutoProc, "automaton", auto=auto)
+        return make(_python.PyProc, "python", impl=self.impls.get(n.schema))
+
+    def check_impl(self, n: L.Inst) -> None:
+        """Report, once per schema, a basic schema that cannot run as declared."""
+        impl = self.impls.get(n.schema)
+        info = self.model.schemas[n.schema]
+        if n.kind == "automaton":
+            if impl is not None:
+                self._error(n.schema, f"schema '{n.schema}' has an automaton block and a "
+                            f"Python implementation ({impl.where}); keep one", n.statement)
+            return
         if impl is None:
-            self._error(t.name, f"schema '{t.name}' is declared but implemented nowhere: "
-                        "give it an automaton block or a Python implementation "
-                        "(rs run --schemas MODULE.py)", info.statement)
-            return make(_python.PyProc, "python")
+            self._error(n.schema, f"schema '{n.schema}' is declared but implemented "
+                        "nowhere: give it an automaton block or a Python implementation "
+                        "(rs run --schemas MODULE.py)", n.statement)
+            return
         problem = impl.mismatch(info)
         if problem is not None:
-            self._error(t.name, problem, info.statement)
-        return make(_python.PyProc, "python", impl=impl)
+            self._error(n.schema, problem, n.statement)
 
     def _error(self, name: str, message: str, node: A.Statement) -> None:
         if name in self._reported:
@@ -287,111 +262,14 @@ class _Compiler:
         span = head.span if head is not None else node.span
         self.errors.append(Diagnostic("error", message, span))
 
-    def _concurrent(self, t: A.Term, nested: bool) -> BP:
-        comps, conn, expose, hide = concurrent_parts(t)
-        ifaces = [self.interface(c) for c in comps]
-        w = wire(ifaces, comps, conn, expose, hide)
-        if w.diagnostics:
-            raise RSStaticError(list(w.diagnostics))
-        scope = None if nested else self._open_scope(comps, ifaces)
-        scope_id = self._scope_counter if scope else 0
-        inner: dict[int, BP] = {}
-        fvs: dict[int, tuple[str, ...]] = {}
-        try:
-            if scope is not None:
-                for key_id, key_term in scope.items():
-                    self._compiling.add(key_id)
-                    try:
-                        inner[key_id] = self.term(key_term)
-                    finally:
-                        self._compiling.discard(key_id)
-                    fvs[key_id] = tuple(sorted(free_vars(key_term)))
-            nodes = [self.term(c, nested=True) for c in comps]
-        finally:
-            if scope is not None:
-                self._scopes.pop()
-        slot_of: dict[tuple[int, str], int] = {}
-        names: list[str] = []
-        labels = [_component_label(c, i) for i, c in enumerate(comps)]
-
-        def slot(key: tuple[int, str]) -> int:
-            if key not in slot_of:
-                slot_of[key] = len(names)
-                names.append(f"{labels[key[0]]}.{key[1]}")
-            return slot_of[key]
-
-        groups = [(g.name, slot(g.source), tuple(slot(x) for x in g.targets))
-                  for g in w.groups]
-        hidden: dict[str, int] = {}
-        exposed_as = {p: n for n, p in (w.exposed or {}).items()}
-        maps: list[list[tuple[str, int, str]]] = []
-        for i, f in enumerate(ifaces):
-            m: list[tuple[str, int, str]] = []
-            for p in (*f.ins, *f.outs):
-                if (i, p) in slot_of:
-                    m.append((p, slot_of[(i, p)], ""))
-                elif hide and p not in exposed_as:
-                    if p not in hidden:
-                        hidden[p] = len(names)
-                        names.append(p)
-                    m.append((p, hidden[p], ""))
-                else:
-                    m.append((p, -1, exposed_as.get(p, p) if hide else p))
-            maps.append(m)
-        kind = "asm" if hide else ("net" if not isinstance(t, A.Compose) else t.op)
-        if scope:
-            return ConcBP(_sharing.ScopeProc, kind, nodes, maps, groups, names, hide,
-                          scope_id, inner, fvs)
-        return ConcBP(_operators.ConcProc, kind, nodes, maps, groups, names, hide)
-
-    # ------------------------------------------------------ Definition 7 sharing
-    def _open_scope(self, comps: list[A.Term], ifaces: list[Interface]
-                    ) -> dict[int, A.Term] | None:
-        """The analyser's ``_open_scope``: shared subterms of a new scope, pushed."""
-        outer: set[A.Term] = set()
-        for _, shared_keys in self._scopes:
-            outer.update(shared_keys)
-        shared, warnings = shareable_terms(comps, ifaces, outer, self.interface)
-        self.warnings.extend(warnings)
-        keys: dict[int, A.Term] = {}
-        by_key: dict[A.Term, int] = {}
-        for k, sample in shared:
-            key_id = self._next_key
-            self._next_key += 1
-            keys[key_id] = canonical_results(sample)
-            by_key[k] = key_id
-        if not keys:
-            return None
-        self._scope_counter += 1
-        self._scopes.append((self._scope_counter, by_key))
-        return keys
-
-    def _shared_ref(self, t: A.Term) -> BP | None:
-        found = shared_reference(t, self._scopes, self._compiling)
-        if found is None:
-            return None
-        scope_id, key_id, result_map = found
-        return RefBP(_sharing.RefProc, scope_id, key_id, tuple(sorted(free_vars(t))),
-                     result_map, _short(t))
-
-
-def _component_label(t: A.Term, i: int) -> str:
-    if isinstance(t, A.Instance | A.Primitive):
-        return t.ref_name
-    return f"#{i + 1}"
-
-
-def _short(t: A.Term) -> str:
-    text = format_term(t)
-    return text if len(text) <= 40 else text[:37] + "..."
-
-
-def _ordered_args(t: A.Instance, params: tuple[str, ...]) -> tuple[A.Expr, ...]:
-    given: dict[str, A.Expr] = {}
-    positional = [a.value for a in t.args if a.name is None]
-    for p, v in zip(params, positional, strict=False):
-        given[p] = v
-    for a in t.args:
-        if a.name is not None:
-            given[a.name] = a.value
-    return tuple(given[p] for p in params)
+    def _concurrent(self, n: L.Conc) -> BP:
+        nodes = [self.build(c) for c in n.comps]
+        maps = [list(m) for m in n.maps]
+        groups = list(n.groups)
+        names = list(n.slot_names)
+        if n.scope is not None:
+            inner = {k: self.build(s.term) for k, s in n.scope.shared.items()}
+            fvs = {k: s.fv for k, s in n.scope.shared.items()}
+            return ConcBP(_sharing.ScopeProc, n.kind, nodes, maps, groups, names, n.hide,
+                          n.scope.id, inner, fvs)
+        return ConcBP(_operators.ConcProc, n.kind, nodes, maps, groups, names, n.hide)

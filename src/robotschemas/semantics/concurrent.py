@@ -25,6 +25,7 @@ from .core import (
     ENDED,
     KILLED,
     OK,
+    RUNNING,
     TAU,
     URGENT,
     Binds,
@@ -33,11 +34,14 @@ from .core import (
     State,
     Step,
     View,
+    collect,
     ended,
     is_ended,
     merge_binds,
     project,
+    refresh,
 )
+from .rules import concurrent_end
 
 __all__ = ["ABORTED", "AbortedNode", "ConcNode", "PortMap"]
 
@@ -88,13 +92,9 @@ class AbortedNode(Node):
     has_refs = True  # it may hold references: it passes refresh and collect through
 
     def refresh(self, st: State, ctx: Ctx) -> list[State]:
-        from .sharing import refresh
-
         return [self._wrap(ns) for ns in refresh(st[1], ctx)]
 
     def collect_refs(self, st: State, out: dict[Any, int]) -> None:
-        from .sharing import collect
-
         collect(st[1], out)
 
 
@@ -115,8 +115,10 @@ class ConcNode(Node):
         outs: tuple[str, ...],
         needed: frozenset[str],
         scope_exists: bool = False,
+        has_refs: bool = False,
     ) -> None:
         self.kind = kind
+        self.has_refs = has_refs
         self.comps = tuple(comps)
         # (component port, owned by this node?, slot index or parent port name)
         self.port_maps: list[list[tuple[str, bool, Any]]] = [
@@ -156,26 +158,12 @@ class ConcNode(Node):
                 were_ended: frozenset[int], ctx: Ctx) -> State:
         """React to components that have just ended (no step of its own)."""
         ended_now = [i for i, c in enumerate(comps) if is_ended(c) and i not in were_ended]
-        kind = self.kind
-        if kind == "##" and is_ended(comps[0]):
-            return self._finish(comps, comps[0][1], ctx)
-        if kind == "#" and ended_now:
-            # a part ended by a kill from another context (a shared SI, KILLED) did not
-            # end "of its own accord" when another part did, in the same step; if only
-            # such parts ended, the whole was ended by that kill too
-            own = [i for i in ended_now if comps[i][1] != KILLED]
-            if not own:
-                return self._finish(comps, KILLED, ctx)
-            status = OK if all(comps[i][1] == OK for i in own) else ABORT
+        if not ended_now and self.kind != "##":
+            return (self, comps, slots)
+        status = concurrent_end(self.kind, [c[1] if is_ended(c) else RUNNING
+                                            for c in comps], ended_now)
+        if status is not None:
             return self._finish(comps, status, ctx)
-        if all(is_ended(c) for c in comps):
-            if all(c[1] == OK for c in comps):
-                status = OK
-            elif ended_now and all(comps[i][1] == KILLED for i in ended_now):
-                status = KILLED  # the kill that ended the last parts ended the whole
-            else:
-                status = ABORT
-            return ended(status, self._binds(comps, ctx))
         if ended_now and any(self.collapsible):
             alone = self._alone(comps)
             if alone is not None:
@@ -260,7 +248,7 @@ class ConcNode(Node):
                 moves = cache.get(key) if cacheable else None
                 if moves is None:
                     moves = self._component_moves(i, cs, values, ctx)
-                    if cacheable and not getattr(cs[0], "has_refs", False):
+                    if cacheable and not cs[0].has_refs:
                         if len(cache) > 400_000:
                             cache.clear()
                         cache[key] = moves
@@ -312,11 +300,7 @@ class ConcNode(Node):
         return moves
 
     # ------------------------------------------------- Definition 7 references
-    has_refs = False
-
     def refresh(self, st: State, ctx: Ctx) -> list[State]:
-        from .sharing import refresh
-
         were = frozenset(i for i, c in enumerate(st[1]) if is_ended(c))
         options: list[tuple[State, ...]] = [()]
         for c in st[1]:
@@ -327,8 +311,6 @@ class ConcNode(Node):
         return [self._settle(o, st[2], were, ctx) for o in options]
 
     def collect_refs(self, st: State, out: dict[Any, int]) -> None:
-        from .sharing import collect
-
         for c in st[1]:
             collect(c, out)
 

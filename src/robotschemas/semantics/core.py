@@ -28,7 +28,7 @@ from typing import Any
 
 from ..errors import RSRuntimeError, Span
 from ..expressions import Value
-from .lts import ABORT, OK, RUNNING
+from .rules import ABORT, KILLED, OK, RUNNING
 
 __all__ = [
     "ABORT",
@@ -44,21 +44,18 @@ __all__ = [
     "State",
     "Step",
     "View",
+    "collect",
     "ended",
     "is_ended",
     "merge_binds",
     "project",
+    "refresh",
 ]
 
 State = tuple[Any, ...]
 Binds = tuple[tuple[str, Value], ...]
 View = Mapping[str, Value]
 Step = tuple[str, State, tuple[tuple[str, Value | None], ...], int]
-
-#: an abort caused by a kill from another context (Definition 7: a shared SI killed for
-#: every context); counts as ABORT everywhere except in deciding which part of a ``#``
-#: ended "of its own accord", and never leaves the composite that sees it
-KILLED = 3
 
 #: urgency of a step: LAZY steps never block time; URGENT steps block ``tick``
 #: (maximal progress, SPEC section 4)
@@ -117,7 +114,9 @@ class Ctx:
     problems: dict[str, Span] = field(default_factory=dict)
     alive: list[frozenset[str]] = field(default_factory=list)
     shared: list[Any] = field(default_factory=list)  # stack of Definition 7 tables
-    depth: int = 0  # nested zero-time starts, to catch run-time unguarded recursion
+    #: recursive starts nested in one another since the last step (the zero-time limit,
+    #: ``rules.MAX_ZERO_TIME_STARTS``)
+    depth: int = 0
     #: the Definition 7 scope whose references are being resolved (None: any scope's)
     resolving: int | None = None
 
@@ -139,6 +138,10 @@ class Node:
     #: binding names the context may read from this node's outcome
     needed: frozenset[str] = frozenset()
     schema_name: str | None = None  # set on nodes that are one SI of a named schema
+    #: whether states of this node may hold references to shared SIs of an enclosing
+    #: scope, or are a scope (Definition 7): only then do :meth:`refresh` and
+    #: :meth:`collect_refs` look inside (fixed at construction)
+    has_refs: bool = False
 
     def start(self, env: Mapping[str, Value], ctx: Ctx) -> list[State]:
         """The states the process can be in when created (several only when an abstract
@@ -167,3 +170,28 @@ class Node:
         """Add the names of the schemas with an SI alive in this state (EXISTS)."""
         if self.schema_name is not None:
             out.add(self.schema_name)
+
+    # ------------------------------------------------- Definition 7 protocol
+    def refresh(self, st: State, ctx: Ctx) -> list[State]:
+        """Re-examine ``st`` after shared SIs changed: references to SIs that have ended
+        end with their outcome (see ``sharing.SharedRef``).  Only called when
+        :attr:`has_refs`."""
+        return [st]
+
+    def collect_refs(self, st: State, out: dict[Any, int]) -> None:
+        """Count the live references to shared SIs inside ``st`` into ``out`` (key ->
+        count).  Only called when :attr:`has_refs`."""
+
+
+def refresh(st: State, ctx: Ctx) -> list[State]:
+    """``st`` re-examined after shared SIs changed (unchanged unless it holds
+    references)."""
+    if st[0] is ENDED or not st[0].has_refs:
+        return [st]
+    return st[0].refresh(st, ctx)  # type: ignore[no-any-return]
+
+
+def collect(st: State, out: dict[Any, int]) -> None:
+    """Count the live references to shared SIs inside ``st``."""
+    if st[0] is not ENDED and st[0].has_refs:
+        st[0].collect_refs(st, out)

@@ -22,11 +22,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from .rules import ABORT, OK, RUNNING
+
 __all__ = ["ABORT", "LTS", "OK", "RUNNING", "STATUS_NAMES", "TAU", "TICK"]
 
-RUNNING = 0
-OK = 1
-ABORT = 2
 STATUS_NAMES = ("running", "ok", "abort")
 TAU = "tau"
 TICK = "tick"

@@ -18,27 +18,36 @@ from ..expressions import Value, evaluate
 from ..syntax import ast as A
 from .core import (
     ABORT,
-    OK,
     Binds,
     Ctx,
     Node,
     State,
     Step,
     View,
+    collect,
     ended,
     is_ended,
     merge_binds,
     project,
+    refresh,
+)
+from .rules import (
+    MAX_ZERO_TIME_STARTS,
+    ZeroTimeLoop,
+    after_first,
+    passes_bindings,
+    zero_time_message,
 )
 
 __all__ = ["InstanceNode", "SeqNode", "ZeroTimeLoop"]
 
-MAX_ZERO_TIME_STARTS = 400
 
-
-class ZeroTimeLoop(RSRuntimeError):
-    """A process restarted itself over and over without any step (run-time unguarded
-    recursion, e.g. ``X[t] = DELAY[t] ; X[t]`` with t = 0)."""
+def _recursive_start(ctx: Ctx, what: str) -> None:
+    """Count one recursive start (the zero-time limit of the rule book)."""
+    ctx.depth += 1
+    if ctx.depth > MAX_ZERO_TIME_STARTS:
+        ctx.depth = 0
+        raise ZeroTimeLoop(zero_time_message(what))
 
 
 class SeqNode(Node):
@@ -46,20 +55,46 @@ class SeqNode(Node):
 
     States: ``(self, 0, p_state, env_values)`` while P runs, ``(self, 1, q_state, kept)``
     while Q runs and P's bindings ``kept`` are still needed; otherwise Q's own state.
+
+    The recurring operators are built from their defining equations as a cycle: the
+    ``:`` of ``P : (Q, P :: Q)`` or ``P : (Q ; P :; Q)`` is made with ``right=None`` and
+    ``ports`` (Q's), and its right side is set once by :meth:`close_loop`, before the
+    node is used; each start of such a node is a new round (a recursive start).
     """
 
-    def __init__(self, op: str, left: Node, right: Node, env_vars: tuple[str, ...],
-                 keep: frozenset[str], needed: frozenset[str]) -> None:
+    def __init__(self, op: str, left: Node, right: Node | None, env_vars: tuple[str, ...],
+                 keep: frozenset[str], needed: frozenset[str], *, has_refs: bool = False,
+                 loop: str = "", ports: tuple[tuple[str, ...], tuple[str, ...]] | None = None
+                 ) -> None:
         self.op = op
         self.left = left
-        self.right = right
+        self.loop = loop  # "::" or ":;" for the ':' of a recurring operator
+        if right is not None:
+            self.right = right
+            ports = (right.ins, right.outs)
+        assert ports is not None
         self.env_vars = env_vars  # caller names the right side reads
         self.keep = keep  # names bound by P that the context needs from the whole
         self.needed = needed
-        self.ins = tuple(dict.fromkeys((*left.ins, *right.ins)))
-        self.outs = tuple(dict.fromkeys((*left.outs, *right.outs)))
+        self.has_refs = has_refs
+        self.ins = tuple(dict.fromkeys((*left.ins, *ports[0])))
+        self.outs = tuple(dict.fromkeys((*left.outs, *ports[1])))
+
+    def close_loop(self, right: Node) -> None:
+        """Set the right side of a recurring operator's ``:`` (see the class doc)."""
+        assert self.loop and not hasattr(self, "right")  # set once, before any start
+        self.right = right
 
     def start(self, env: Mapping[str, Value], ctx: Ctx) -> list[State]:
+        if self.loop:
+            _recursive_start(ctx, f"'{self.loop}'")
+            try:
+                return self._start(env, ctx)
+            finally:
+                ctx.depth -= 1
+        return self._start(env, ctx)
+
+    def _start(self, env: Mapping[str, Value], ctx: Ctx) -> list[State]:
         envv = tuple(env.get(v) for v in self.env_vars)
         out: list[State] = []
         for ls in self.left.start(env, ctx):
@@ -72,20 +107,13 @@ class SeqNode(Node):
     def _handover(self, ls: State, envv: tuple[Value | None, ...], ctx: Ctx) -> list[State]:
         _, status, lbinds = ls
         kept = project(lbinds, self.keep)
-        if self.op == ":" and status != OK:  # ABORT, or KILLED (which the whole inherits)
-            return [ended(status, project(lbinds, self.needed))]
+        stop = after_first(self.op, status)
+        if stop is not None:  # the whole ends with P's status (ABORT, or KILLED)
+            return [ended(stop, project(lbinds, self.needed))]
         env = {k: v for k, v in zip(self.env_vars, envv, strict=True) if v is not None}
-        if self.op == ":":
+        if passes_bindings(self.op):
             env.update(lbinds)
-        ctx.depth += 1
-        if ctx.depth > MAX_ZERO_TIME_STARTS:
-            ctx.depth = 0
-            raise ZeroTimeLoop("a process restarts itself forever without taking a step "
-                               "(unguarded recursion at run time)")
-        try:
-            firsts = self.right.start(env, ctx)
-        finally:
-            ctx.depth -= 1
+        firsts = self.right.start(env, ctx)
         out: list[State] = []
         for rs in firsts:
             if is_ended(rs):
@@ -115,11 +143,7 @@ class SeqNode(Node):
         child = st[2]
         return [w for ns in child[0].tick(child, ctx) for w in self._wrap(st, ns, ctx)]
 
-    has_refs = False
-
     def refresh(self, st: State, ctx: Ctx) -> list[State]:
-        from .sharing import refresh
-
         child = st[2]
         nexts = refresh(child, ctx)
         if nexts == [child]:
@@ -127,8 +151,6 @@ class SeqNode(Node):
         return [w for ns in nexts for w in self._wrap(st, ns, ctx)]
 
     def collect_refs(self, st: State, out: dict[Any, int]) -> None:
-        from .sharing import collect
-
         collect(st[2], out)
 
     def kill(self, st: State, ctx: Ctx) -> Binds:
@@ -166,7 +188,7 @@ class InstanceNode(Node):
                  body: Callable[[], Node], result_map: tuple[tuple[str, str], ...],
                  needed: frozenset[str], track: bool, ins: tuple[str, ...],
                  outs: tuple[str, ...], base_env: Mapping[str, Value] | None = None,
-                 map_results: bool = True) -> None:
+                 map_results: bool = True, recursive: bool = False) -> None:
         self.schema = schema
         self.base_env = dict(base_env or {})
         self.map_results = map_results
@@ -180,6 +202,7 @@ class InstanceNode(Node):
         self.wrap = (bool(self.result_map) and map_results) or track
         self.ins = ins
         self.outs = outs
+        self.recursive = recursive  # a definition that can reach itself
 
     @property
     def body(self) -> Node:
@@ -201,11 +224,9 @@ class InstanceNode(Node):
         except RSRuntimeError as err:
             ctx.problem(err)
             return [ended(ABORT)]
-        ctx.depth += 1
-        if ctx.depth > MAX_ZERO_TIME_STARTS:
-            ctx.depth = 0
-            raise ZeroTimeLoop(f"'{self.schema}' restarts itself forever without taking a "
-                               "step (unguarded recursion at run time)")
+        if not self.recursive:
+            return [self._wrapped(bs) for bs in self.body.start(body_env, ctx)]
+        _recursive_start(ctx, f"'{self.schema}'")
         try:
             firsts = self.body.start(body_env, ctx)
         finally:

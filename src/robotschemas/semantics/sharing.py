@@ -34,32 +34,20 @@ from .core import (
     State,
     Step,
     View,
+    collect,
     ended,
     is_ended,
     merge_binds,
     project,
+    refresh,
 )
-from .sequential import ZeroTimeLoop
+from .rules import Holder, SharedSI, ZeroTimeLoop, share_round
 
-__all__ = ["ScopeNode", "SharedRef", "refresh"]
+__all__ = ["ScopeNode", "SharedRef"]
 
 Key = tuple[int, tuple[Value | None, ...]]  # shared term id, values of its free names
 Entry = tuple[Key, frozenset[int], State, int]  # key, creators, SI state, live refs
 MAX_ROUNDS = 50
-
-
-def refresh(st: State, ctx: Ctx) -> list[State]:
-    """Re-examine ``st`` after shared SIs changed (see :class:`SharedRef`)."""
-    if is_ended(st) or not getattr(st[0], "has_refs", False):
-        return [st]
-    return st[0].refresh(st, ctx)  # type: ignore[no-any-return]
-
-
-def collect(st: State, out: dict[Key, int]) -> None:
-    """Count the live references to shared SIs inside ``st``."""
-    if is_ended(st) or not getattr(st[0], "has_refs", False):
-        return
-    st[0].collect_refs(st, out)
 
 
 class SharedRef(Node):
@@ -133,6 +121,7 @@ class ScopeNode(ConcNode):
     def __init__(self, *args: Any, scope: int, inner: Mapping[int, Node],
                  fvs: Mapping[int, tuple[str, ...]], base_env: Mapping[str, Value],
                  **kw: Any) -> None:
+        kw["has_refs"] = True  # a scope takes part in normalisations
         super().__init__(*args, **kw)
         self.scope = scope
         self.inner = dict(inner)
@@ -145,6 +134,8 @@ class ScopeNode(ConcNode):
     def _normalise(self, comps: tuple[State, ...], slots: tuple[Value | None, ...],
                    entries: dict[Key, Entry], were: frozenset[int],
                    ctx: Ctx) -> list[State]:
+        """Repeat the rule book's round (``rules.share_round``) until it does nothing;
+        a creation whose SI can start in several ways forks the state."""
         todo = [(comps, dict(entries))]
         done: list[State] = []
         rounds = 0
@@ -154,75 +145,71 @@ class ScopeNode(ConcNode):
             if rounds > MAX_ROUNDS * 10:
                 raise ZeroTimeLoop("shared SIs restart each other forever without taking a "
                                    "step (unguarded recursion at run time)")
-            where: dict[Key, set[int]] = {}
-            counts: dict[Key, int] = {}
-            mine = self.key_ids
-            for i, c in enumerate(comps):
-                found: dict[Key, int] = {}
-                collect(c, found)
-                for key, n in found.items():
-                    if key[0] in mine:
-                        where.setdefault(key, set()).add(i)
-                        counts[key] = counts.get(key, 0) + n
-            for e in table.values():  # references held by shared SIs themselves
-                found = {}
-                collect(e[2], found)
-                for k2, n in found.items():
-                    if k2[0] in mine:
-                        where.setdefault(k2, set()).update(e[1])
-                        counts[k2] = counts.get(k2, 0) + n
-            # 1. create the SIs that new references ask for
-            created = False
-            for key, members in sorted(where.items(), key=lambda kv: repr(kv[0])):
-                found_entry = table.get(key)
-                if found_entry is None or (is_ended(found_entry[2]) and found_entry[3] < 0
-                                           and members <= found_entry[1]):
-                    key_id, values = key
-                    env = dict(self.base_env)
-                    env.update((n, v) for n, v in zip(self.fvs[key_id], values, strict=True)
-                               if v is not None)
-                    creator = frozenset(members)  # simultaneous activations co-create
-                    with self._pushed(table, ctx):
-                        firsts = self.inner[key_id].start(env, ctx)
-                    for f in firsts[1:]:
-                        t2 = dict(table)
-                        t2[key] = (key, creator, f, counts.get(key, 0))
-                        todo.append((comps, t2))
-                    table[key] = (key, creator, firsts[0], counts.get(key, 0))
-                    created = True
-                    break
-            if created:
+            holders = self._holders(comps, table)
+            view = {k: SharedSI(not is_ended(e[2]), e[3] < 0, e[1], max(e[3], 0))
+                    for k, e in table.items()}
+            r = share_round(view, holders, sorted(holders, key=repr))
+            if r.create is not None:
+                key = r.create
+                key_id, values = key
+                env = dict(self.base_env)
+                env.update((n, v) for n, v in zip(self.fvs[key_id], values, strict=True)
+                           if v is not None)
+                with self._pushed(table, ctx):
+                    firsts = self.inner[key_id].start(env, ctx)
+                count = holders[key].count
+                for f in firsts[1:]:
+                    t2 = dict(table)
+                    t2[key] = (key, r.creators, f, count)
+                    todo.append((comps, t2))
+                table[key] = (key, r.creators, firsts[0], count)
                 todo.append((comps, table))
                 continue
-            # 2. a reference gone while its SI runs was killed: kill the SI for everyone
-            killed = False
-            for key, e in list(table.items()):
-                if not is_ended(e[2]) and counts.get(key, 0) < e[3]:
-                    with self._pushed(table, ctx):
-                        binds = e[2][0].kill(e[2], ctx)
-                    table[key] = (key, e[1], ended(KILLED, binds), 0)
-                    killed = True
-            # 3. resolve references to ended SIs (in components and in shared SIs)
+            for key in r.kill:  # a holder was killed: the SI is killed for every context
+                e = table[key]
+                with self._pushed(table, ctx):
+                    binds = e[2][0].kill(e[2], ctx)
+                table[key] = (key, e[1], ended(KILLED, binds), 0)
             resolved = False
-            if any(is_ended(e[2]) and counts.get(k, 0) > 0 for k, e in table.items()):
-                # references still there after the last resolution are new activations
-                # unless the creation rule above restarted them
+            if r.resolve:
                 with self._pushed(table, ctx):
                     options = self._refresh_all(comps, table, ctx)
                 if len(options) > 1 or options[0] != (comps, table):
-                    for opt in options[1:]:
-                        todo.append(opt)
+                    todo.extend(options[1:])
                     comps, table = options[0]
                     resolved = True
-            if killed or resolved:
+            if r.kill or resolved:
                 todo.append((comps, table))
                 continue
-            # settled: remember the live reference counts; -1 marks "ended, unresolved
-            # references are new activations"
-            final = {k: (k, e[1], e[2], counts.get(k, 0) if not is_ended(e[2]) else -1)
+            # settled: remember the live reference counts; -1 marks "ended and seen:
+            # references that appear from now on are new activations"
+            final = {k: (k, e[1], e[2], holders[k].count if k in holders else 0)
+                     if not is_ended(e[2]) else (k, e[1], e[2], -1)
                      for k, e in table.items()}
             done.append(self._settle_scope(comps, slots, final, were, ctx))
         return done
+
+    def _holders(self, comps: tuple[State, ...], table: dict[Key, Entry]) -> dict[Key, Holder]:
+        """The live references to this scope's shared SIs: how many, and where (those
+        inside a shared SI sit in the SI's creators)."""
+        where: dict[Key, set[int]] = {}
+        counts: dict[Key, int] = {}
+        mine = self.key_ids
+        for i, c in enumerate(comps):
+            found: dict[Key, int] = {}
+            collect(c, found)
+            for key, n in found.items():
+                if key[0] in mine:
+                    where.setdefault(key, set()).add(i)
+                    counts[key] = counts.get(key, 0) + n
+        for e in table.values():
+            found = {}
+            collect(e[2], found)
+            for key, n in found.items():
+                if key[0] in mine:
+                    where.setdefault(key, set()).update(e[1])
+                    counts[key] = counts.get(key, 0) + n
+        return {k: Holder(counts[k], frozenset(m)) for k, m in where.items()}
 
     def _refresh_all(self, comps: tuple[State, ...], table: dict[Key, Entry], ctx: Ctx
                      ) -> list[tuple[tuple[State, ...], dict[Key, Entry]]]:
