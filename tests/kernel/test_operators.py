@@ -142,7 +142,7 @@ def test_recurring_operators_end_abort_when_p_aborts() -> None:
 
 def test_zero_time_loops_are_stopped() -> None:
     r = go("Z[0]", "Z[n] = DELAY[n] :; NULL\n")
-    assert r.status == "abort" and "restarts forever" in r.errors[0]["message"]
+    assert r.status == "abort" and "restarts itself forever" in r.errors[0]["message"]
     src = "X[t] = DELAY[t] ; X[t]\n"
     r = go("X[0]", src)
     assert r.status == "abort" and "unguarded recursion" in r.errors[0]["message"]

@@ -39,11 +39,9 @@ import selectors
 from collections.abc import Callable
 from typing import Any, Protocol
 
+from ._core import TickEffect
+
 __all__ = ["Clock", "TickEffect", "VirtualEventLoop", "make_loop"]
-
-
-class TickEffect(Protocol):
-    def on_tick(self, k: int) -> None: ...
 
 
 class _Host(Protocol):

@@ -1,4 +1,4 @@
-"""The primitives of SPEC section 4 as kernel processes, and EXISTS scopes.
+"""The primitives as kernel processes.
 
 ``NULL``/``STOP`` end ok at once and ``ABORT`` abort at once; ``INF`` never ends;
 ``IN[p]<v>`` takes the value of slot p in one step; ``OUT[p, e]`` evaluates e when
@@ -12,47 +12,18 @@ enclosing assemblage, or the top level), binding ``si`` to that instance's id.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 from ..errors import RSRuntimeError
 from ..expressions import format_value
 from ._core import ABORT, EMPTY, OK, Proc, Slot
 
-if TYPE_CHECKING:
-    from ._kernel import Kernel
-
 __all__ = ["AbortProc", "DelayProc", "ExistsProc", "InProc", "InfProc", "NullProc",
-           "OutProc", "RanProc", "XScope", "pointer"]
+           "OutProc", "RanProc", "pointer"]
 
 
 def pointer(p: Proc) -> str:
     """The value EXISTS binds for instance ``p``: ``"Name#id"``."""
     return f"{getattr(p.bp, 'schema', '?')}#{p.id}"
-
-
-class XScope:
-    """The SIs alive in one EXISTS scope, by schema name, and who waits for them."""
-
-    __slots__ = ("alive", "k", "waiters")
-
-    def __init__(self, k: Kernel) -> None:
-        self.k = k
-        self.alive: dict[str, list[Proc]] = {}
-        self.waiters: dict[str, list[Proc]] = {}
-
-    def add(self, name: str, p: Proc) -> None:
-        self.alive.setdefault(name, []).append(p)
-        for w in self.waiters.get(name, ()):
-            self.k.poke(w)
-
-    def remove(self, name: str, p: Proc) -> None:
-        procs = self.alive.get(name)
-        if procs is not None and p in procs:
-            procs.remove(p)
-
-    def first(self, name: str) -> Proc | None:
-        procs = self.alive.get(name)
-        return procs[0] if procs else None
 
 
 class NullProc(Proc):

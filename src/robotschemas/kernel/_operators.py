@@ -1,54 +1,94 @@
 """Operator processes: ``;`` ``:`` ``:;`` ``::``, networks, assemblages, ``##``, ``#``, and
-instances of defined schemas (SPEC section 4, decided as in docs/design.md).
+instances of defined schemas.  How each ends and goes round is the rule book's
+(``semantics/rules.py``); this module applies it to running processes.
 
-* ``P ; Q`` starts Q when P ends, whatever P's status; Q gets the caller's names only.
-* ``P : Q`` starts Q with P's bindings in scope when P ends ok; aborts at once otherwise.
+* ``P ; Q`` and ``P : Q`` ask :func:`~robotschemas.semantics.rules.after_first` what to
+  do when P ends; once Q runs and the context needs none of P's bindings, Q takes the
+  sequence's place (a *tail handover*, as the analyser's state becomes Q's), so
+  ``X = DELAY[1] ; OUT[x, 1] ; X`` runs in bounded stack and memory.  An instance of a
+  defined schema whose body has become another instance (a tail call) hands over the
+  same way, keeping only its id to record its end.
 * ``P :; Q`` is ``P : (Q ; P :; Q)`` and ``P :: Q`` is ``P : (Q, P :: Q)``, run as loops:
-  each P sees the names of the previous Ps (they are in scope of the recursive copy), the
-  copies of Q of ``::`` run concurrently on the composite's own ports, and ``::`` ends
-  (abort) once P has aborted and every copy of Q has ended.
-* Concurrent compositions start all components together, transfer on connections in one
-  step each and end as the SPEC says (``##``: with P's status, killing Q; ``#``: with
-  the status of the side(s) that ended by themselves, ok iff all of them are ok).
+  each P sees the names of the previous Ps (they are in scope of the recursive copy),
+  the copies of Q of ``::`` run concurrently on the composite's own ports, and ``::``
+  ends as the nested networks of its defining equation do.
+* Concurrent compositions start all components together, transfer on connections in
+  one step each, and end as :func:`~robotschemas.semantics.rules.concurrent_end` says.
 * Bindings of a composite are the union of its parts' (later ones win); a killed part
   keeps the bindings it had set.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Any
 
 from ..errors import RSRuntimeError
 from ..expressions import Value, format_value
-from ._core import ABORT, EMPTY, KILLED, OK, Binds, Ctx, Proc, Slot, Watcher, merge
-from ._leaves import XScope
+from ..semantics.rules import (
+    MAX_ZERO_TIME_STARTS,
+    after_first,
+    concurrent_end,
+    passes_bindings,
+    zero_time_message,
+)
+from ._core import (
+    ABORT,
+    EMPTY,
+    RUNNING,
+    Binds,
+    Ctx,
+    Proc,
+    Slot,
+    Watcher,
+    XScope,
+    merge,
+    shift_depth,
+)
 
 __all__ = ["AsyncLoopProc", "ConcProc", "InstanceProc", "SeqProc", "SyncLoopProc",
-           "Transfer", "begin_instance", "spawn"]
-
-#: nested zero-time starts of instances before a run-time unguarded recursion is reported
-MAX_ZERO_TIME_DEPTH = 80
-#: restarts of a recurring operator without any step in between before it is reported
-MAX_ZERO_TIME_LOOPS = 1000
+           "Transfer", "begin_instance", "hand_over", "instance_label", "spawn"]
 
 
 def spawn(bp: Any, parent: Any, ports: dict[str, Slot], env: dict[str, Value],
           cx: Ctx) -> Proc:
-    """Create and start a process; it may have ended at once (look at ``status``)."""
+    """Create and start a process; it may have ended at once (look at ``status``).
+    What is returned is the process that stands for the term: the one started, or the
+    part that took its place while it started (a tail handover)."""
     p: Proc = bp.cls(bp, parent, ports, env, cx)
     p.start()
     p.starting = False
+    while p.stand_in is not None:
+        p = p.stand_in
     return p
+
+
+def hand_over(old: Proc, new: Proc) -> None:
+    """``new`` (a running part of ``old``) takes ``old``'s place in its parent."""
+    new.parent = old.parent
+    shift_depth(new, old.depth)
+    if old.starting:
+        old.stand_in = new  # the spawner will keep ``new``
+    else:
+        old.parent.replace_child(old, new)
 
 
 class _OneAtATime(Proc):
     """A process that runs one part at a time, ``cur`` (sequences and ``:;``)."""
 
-    __slots__ = ()
+    __slots__ = ("cur",)
     cur: Proc
 
     def halt_children(self, cause: str) -> None:
         self.cur.kill(cause)
+
+    def children(self) -> Iterator[Proc]:
+        if not self.cur.status:
+            yield self.cur
+
+    def replace_child(self, old: Proc, new: Proc) -> None:
+        if self.cur is old:
+            self.cur = new
 
     def waits(self, out: list[tuple[Proc, str]]) -> None:
         if not self.cur.status:
@@ -58,31 +98,35 @@ class _OneAtATime(Proc):
 class SeqProc(_OneAtATime):
     """``P ; Q`` or ``P : Q``."""
 
-    __slots__ = ("cur", "lbinds", "phase")
+    __slots__ = ("lbinds", "phase")
 
     def start(self) -> None:
         self.phase = 0
         self.lbinds: Binds = {}
-        c = spawn(self.bp.left, self, self.ports, self.env, self.cx)
+        c: Proc = spawn(self.bp.left, self, self.ports, self.env, self.cx)
         self.cur = c
         if c.status:
             self._handover(c)
 
     def _handover(self, c: Proc) -> None:
+        bp = self.bp
         lb = c.binds
+        stop = after_first(bp.op, c.status)
+        if stop is not None:
+            self.end(stop, dict(lb))
+            return
         env = self.env
-        if self.bp.op == ":":
-            if c.status != OK:  # ABORT, or KILLED (which the whole inherits)
-                self.end(c.status, dict(lb))
-                return
-            if lb:
-                env = {**env, **lb}
+        if lb and passes_bindings(bp.op):
+            env = {**env, **lb}
         self.phase = 1
-        self.lbinds = lb
-        r = spawn(self.bp.right, self, self.ports, env, self.cx)
+        keep = bp.keep
+        self.lbinds = {n: v for n, v in lb.items() if n in keep} if keep and lb else {}
+        r = spawn(bp.right, self, self.ports, env, self.cx)
         self.cur = r
         if r.status:
-            self.end(r.status, merge(lb, r.binds))
+            self.end(r.status, merge(self.lbinds, r.binds))
+        elif not self.lbinds:
+            hand_over(self, r)  # tail position: Q stands for the whole from now on
 
     def children_ended(self, children: list[Proc]) -> None:
         self.child_ended(children[0])
@@ -99,10 +143,11 @@ class SeqProc(_OneAtATime):
         cur = self.cur.current_binds() if not self.cur.status else self.cur.binds
         return merge(self.lbinds, cur) if self.phase else dict(cur)
 
+
 class _Loop(_OneAtATime):
     """Shared state of the recurring operators."""
 
-    __slots__ = ("acc", "cur", "envi", "mark", "phase", "zero")
+    __slots__ = ("acc", "envi", "mark", "phase", "zero")
 
     def _begin(self) -> None:
         self.envi = self.env
@@ -112,19 +157,20 @@ class _Loop(_OneAtATime):
         self.phase = 0
 
     def _guard(self) -> bool:
-        """False (and the loop aborts) when it restarts forever without a step."""
+        """One more round: False when it has gone round more than the zero-time limit
+        allows since the last step; that round's start then ends abort (recorded as
+        an error), as in the analyser, where it is the innermost of the nested
+        starts of the defining equation."""
         k = self.cx.k
         if k.steps == self.mark:
             self.zero += 1
-            if self.zero > MAX_ZERO_TIME_LOOPS:
-                k.record_error(self, f"'{self.bp.op}' restarts forever without any step "
-                               "(unguarded recursion at run time)")
-                self.halt_children("killed")
-                self.end(ABORT, self.acc, "error")
+            if self.zero > MAX_ZERO_TIME_STARTS:
+                k.record_error(self, zero_time_message(f"'{self.bp.op}'"))
+                self._round_aborted()
                 return False
         else:
             self.mark = k.steps
-            self.zero = 0
+            self.zero = 1
         return True
 
     def _run_p(self) -> None:
@@ -142,6 +188,9 @@ class _Loop(_OneAtATime):
     def _after_p(self, p: Proc) -> bool:
         raise NotImplementedError
 
+    def _round_aborted(self) -> None:
+        raise NotImplementedError
+
 
 class SyncLoopProc(_Loop):
     """``P :; Q`` = ``P : (Q ; P :; Q)``."""
@@ -152,13 +201,18 @@ class SyncLoopProc(_Loop):
         self._begin()
         self._run_p()
 
+    def _round_aborted(self) -> None:
+        """``P : (Q ; P :; Q)``: the restart ended abort, so the whole does."""
+        self.end(ABORT, self.acc, "error")
+
     def _after_p(self, p: Proc) -> bool:
         """After P ended: True when the loop goes on at once (Q ended at once)."""
         binds = p.binds
         if binds:
             self.acc.update(binds)
-        if p.status != OK:
-            self.end(p.status, self.acc)
+        stop = after_first(":", p.status)
+        if stop is not None:
+            self.end(stop, self.acc)
             return False
         if binds:
             # no process that can still read it holds the loop's own environment (the
@@ -193,24 +247,33 @@ class SyncLoopProc(_Loop):
         cur = self.cur.binds if self.cur.status else self.cur.current_binds()
         return merge(self.acc, cur)
 
-class AsyncLoopProc(_Loop):
-    """``P :: Q`` = ``P : (Q, P :: Q)``: every success of P starts a fresh Q and P."""
 
-    __slots__ = ("p_aborted", "p_status", "qs")
+class AsyncLoopProc(_Loop):
+    """``P :: Q`` = ``P : (Q, P :: Q)``: every success of P starts a fresh Q and P.
+
+    Once P has ended otherwise, the whole ends when every copy of Q has ended, as the
+    nested networks of the defining equation end (the rule book's network rule applied
+    to the parts that ended last, with P's end among those that ended before)."""
+
+    __slots__ = ("p_status", "qs")
 
     def start(self) -> None:
         self._begin()
         self.qs: dict[Proc, None] = {}
-        self.p_aborted = False
-        self.p_status = ABORT
+        self.p_status = RUNNING
         self._run_p()
+
+    def _round_aborted(self) -> None:
+        """``P : (Q, P :: Q)``: the restart ended abort, as if P had; the copies of Q
+        go on, and the whole ends when they have."""
+        self.p_status = ABORT
+        self._maybe_end([self.cur])
 
     def _after_p(self, p: Proc) -> bool:
         self.acc = merge(self.acc, p.binds)
-        if p.status != OK:
-            self.p_aborted = True
+        if after_first(":", p.status) is not None:
             self.p_status = p.status
-            self._maybe_end(p.status)
+            self._maybe_end([p])
             return False
         if p.binds:
             self.envi = {**self.envi, **p.binds}
@@ -221,18 +284,23 @@ class AsyncLoopProc(_Loop):
             self.qs[q] = None
         return True
 
-    def _maybe_end(self, last: int) -> None:
-        """End once P has aborted and every Q has ended: as the nested networks of
-        ``P : (Q, P :: Q)`` do, KILLED only if what ended last was killed so."""
-        if self.p_aborted and not self.qs:
-            self.end(KILLED if last == KILLED else ABORT, self.acc)
+    def _maybe_end(self, last: list[Proc]) -> None:
+        """End once P has stopped and every Q has ended; ``last``: what ended in this
+        step."""
+        if self.p_status == RUNNING or self.qs:
+            return
+        statuses = [self.p_status, *(c.status for c in last if c is not self.cur)]
+        ended_now = range(0 if self.cur in last else 1, len(statuses))
+        status = concurrent_end("net", statuses, ended_now)
+        assert status is not None
+        self.end(status, self.acc)
 
     def children_ended(self, children: list[Proc]) -> None:
         if self.status:
             return
         restart = False
         for c in children:
-            if c is self.cur and not self.p_aborted and self.phase == 0:
+            if c is self.cur and self.p_status == RUNNING and self.phase == 0:
                 restart = self._after_p(c) or restart
             elif c in self.qs:
                 del self.qs[c]
@@ -242,25 +310,36 @@ class AsyncLoopProc(_Loop):
         if restart:
             self._run_p()
         else:
-            killed = all(c.status == KILLED for c in children)
-            self._maybe_end(KILLED if killed else ABORT)
+            self._maybe_end(children)
 
     def current_binds(self) -> Binds:
         out = dict(self.acc)
         for q in self.qs:
             out.update(q.current_binds())
-        if not self.p_aborted and not self.cur.status:
+        if self.p_status == RUNNING and not self.cur.status:
             out.update(self.cur.current_binds())
         return out
 
+    def children(self) -> Iterator[Proc]:
+        if self.p_status == RUNNING and not self.cur.status:
+            yield self.cur
+        yield from self.qs
+
+    def replace_child(self, old: Proc, new: Proc) -> None:
+        if self.cur is old:
+            self.cur = new
+        elif old in self.qs:
+            del self.qs[old]
+            self.qs[new] = None
+
     def halt_children(self, cause: str) -> None:
-        if not self.p_aborted:
+        if self.p_status == RUNNING:
             self.cur.kill(cause)
         for q in list(self.qs):
             q.kill(cause)
 
     def waits(self, out: list[tuple[Proc, str]]) -> None:
-        if not self.p_aborted and not self.cur.status:
+        if self.p_status == RUNNING and not self.cur.status:
             self.cur.waits(out)
         for q in self.qs:
             q.waits(out)
@@ -322,7 +401,7 @@ class ConcProc(Proc):
             cports = {p: slots[own] if own >= 0 else ports[outer]
                       for p, own, outer in bp.maps[i]}
             self.comps.append(spawn(cbp, self, cports, self.env, self._cx(i, inner, cports)))
-        self._settle([c for c in self.comps if c.status])
+        self._started()
 
     def _setup(self, inner: Ctx) -> None:
         """Hook for scopes (Definition 7)."""
@@ -330,33 +409,18 @@ class ConcProc(Proc):
     def _cx(self, i: int, inner: Ctx, ports: dict[str, Slot]) -> Ctx:
         return inner
 
+    def _started(self) -> None:
+        self._settle([c for c in self.comps if c.status])
+
     def _settle(self, ended_now: list[Proc]) -> None:
         if self.status:
             return
-        kind = self.bp.kind
         comps = self.comps
-        if kind == "##":
-            if comps[0].status:
-                self._finish(comps[0].status)
-                return
-        elif kind == "#" and ended_now:
-            # a part killed from another context (KILLED) did not end of its own accord;
-            # if only such parts ended, that kill ended the whole too
-            own = [c for c in ended_now if c.status != KILLED]
-            if not own:
-                self._finish(KILLED)
-            else:
-                self._finish(OK if all(c.status == OK for c in own) else ABORT)
-            return
-        for c in comps:
-            if not c.status:
-                return
-        if all(c.status == OK for c in comps):
-            self._finish(OK)
-        elif ended_now and all(c.status == KILLED for c in ended_now):
-            self._finish(KILLED)  # the kill that ended the last parts ended the whole
-        else:
-            self._finish(ABORT)
+        now = {id(c) for c in ended_now}
+        status = concurrent_end(self.bp.kind, [c.status for c in comps],
+                                [i for i, c in enumerate(comps) if id(c) in now])
+        if status is not None:
+            self._finish(status)
 
     def _finish(self, status: int) -> None:
         """End with ``status``, killing every component still running."""
@@ -377,6 +441,16 @@ class ConcProc(Proc):
     def children_ended(self, children: list[Proc]) -> None:
         if not self.status:
             self._settle(children)
+
+    def children(self) -> Iterator[Proc]:
+        return (c for c in self.comps if not c.status)
+
+    def replace_child(self, old: Proc, new: Proc) -> None:
+        comps = self.comps
+        for i, c in enumerate(comps):
+            if c is old:
+                comps[i] = new
+                return
 
     def current_binds(self) -> Binds:
         out: Binds = {}
@@ -402,37 +476,80 @@ class ConcProc(Proc):
 
 class InstanceProc(Proc):
     """An SI of a defined schema (or a restriction): evaluates the arguments, runs the
-    body on the slots its context gives it, and binds the body's results."""
+    body on the slots its context gives it, and binds the body's results.
 
-    __slots__ = ("body", "params")
+    ``outer`` lists the instances (by id) that this one took the place of: each had
+    only this one left to run and nothing to map (a tail call, ``X = ... ; X``), so
+    each ends when this one ends, in the same way."""
+
+    __slots__ = ("body", "outer", "params")
 
     def start(self) -> None:
         bp = self.bp
         k = self.cx.k
+        self.outer: list[tuple[int, Proc | None]] = []
         params = begin_instance(self)
         if params is None:
             return
         self.params = params
         env = dict(k.base_env)
         env.update(params)
-        ports = self.ports
-        body_ports = {d: ports[a] for d, a in bp.port_map}
-        k.zdepth += 1
+        if bp.recursive:
+            k.zdepth += 1
         try:
-            if k.zdepth > MAX_ZERO_TIME_DEPTH:
-                k.record_error(self, f"'{bp.schema}' restarts itself forever without taking "
-                               "a step (unguarded recursion at run time)")
+            if bp.recursive and k.zdepth > MAX_ZERO_TIME_STARTS:
+                k.record_error(self, zero_time_message(f"'{bp.schema}'"))
                 self.end(ABORT, {}, "error")
                 return
-            body = spawn(bp.body, self, body_ports, env, self.cx.with_owner(self.id))
+            body = spawn(bp.body, self, self.ports, env, self.cx.with_owner(self.id))
         finally:
-            k.zdepth -= 1
+            if bp.recursive:
+                k.zdepth -= 1
         self.body = body
         if body.status:
             self.end(body.status, self._map(body.binds))
+        else:
+            self._tail_call(body)
 
     def _map(self, binds: Binds) -> Binds:
         return {local: binds[d] for d, local in self.bp.result_map if d in binds}
+
+    def _tail_call(self, body: Proc) -> None:
+        """If the body is now another instance, and neither maps results, that one
+        takes this one's place (keeping this one's id, to end it with it)."""
+        if not isinstance(body, InstanceProc) or self.bp.result_map or body.bp.result_map:
+            return
+        xs = self.cx.xs
+        mine: Proc | None = self
+        if body.cx.xs is xs and body.bp.schema == self.bp.schema:
+            xs.remove(self.bp.schema, self)  # EXISTS still sees one alive: ``body``
+            mine = None
+        body.outer = [*self.outer, (self.id, mine)]
+        self.outer = []
+        hand_over(self, body)
+
+    def _end_outer(self, cause: str) -> None:
+        outer, self.outer = self.outer, []
+        k = self.cx.k
+        for pid, proc in reversed(outer):
+            if proc is not None:
+                proc.status = self.status
+                self.cx.xs.remove(proc.bp.schema, proc)
+            k.record_end_id(pid, self.status, cause, None)
+
+    def end(self, status: int, binds: Binds, cause: str = "self") -> None:
+        if self.status:
+            return
+        Proc.end(self, status, binds, cause)
+        if self.outer:
+            self._end_outer(cause)
+
+    def kill(self, cause: str = "killed") -> None:
+        if self.status:
+            return
+        Proc.kill(self, cause)
+        if self.outer:
+            self._end_outer(cause)
 
     def children_ended(self, children: list[Proc]) -> None:
         if not self.status:
@@ -441,6 +558,15 @@ class InstanceProc(Proc):
     def child_ended(self, child: Proc) -> None:
         if not self.status:
             self.end(self.body.status, self._map(self.body.binds))
+
+    def children(self) -> Iterator[Proc]:
+        if not self.body.status:
+            yield self.body
+
+    def replace_child(self, old: Proc, new: Proc) -> None:
+        if self.body is old:
+            self.body = new
+            self._tail_call(new)
 
     def current_binds(self) -> Binds:
         return self._map(self.body.current_binds())
@@ -457,10 +583,14 @@ class InstanceProc(Proc):
 
 def begin_instance(proc: Proc) -> dict[str, Value] | None:
     """The common start of a schema instance: evaluate its arguments, record its
-    creation and make it visible to EXISTS.  An argument that cannot be evaluated ends
-    the instance abort (recorded as an error) and gives None."""
+    creation and make it visible to EXISTS.  From then on its ports are its schema's own
+    names (the declared ones), mapped to the slots its context gave it under the names
+    the instance uses.  An argument that cannot be evaluated ends the instance abort
+    (recorded as an error) and gives None."""
     bp = proc.bp
     k = proc.cx.k
+    ports = proc.ports
+    proc.ports = {d: ports[a] for d, a in bp.port_map}
     try:
         env = proc.env
         params = {p: fn(env) for p, fn in bp.arg_fns}
@@ -487,3 +617,4 @@ def instance_label(schema: str, params: dict[str, Value]) -> str:
 
 def _show(v: Value) -> str:
     return f'"{v}"' if isinstance(v, str) else format_value(v)
+

@@ -18,6 +18,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from .._limits import deep_recursion
 from ..errors import Diagnostic, RSStaticError
 from ..expressions import Value, format_value
 from ..semantics import lower as L
@@ -151,14 +152,15 @@ def compile_plan(model: Model, term: A.Term, impls: Mapping[str, SchemaImpl]) ->
     declaration.
     """
     low = L.Lowering(model)
-    lowered = low.lower(term, frozenset(bound_names(term)))
-    c = _Builder(model, impls, low)
-    for part in low.reachable(lowered):  # report every schema that cannot run, once
-        if isinstance(part, L.Inst) and part.kind in ("basic", "automaton"):
-            c.check_impl(part)
-    if c.errors:
-        raise RSStaticError(c.errors)
-    root = c.build(lowered)
+    with deep_recursion():
+        lowered = low.lower(term, frozenset(bound_names(term)))
+        c = _Builder(model, impls, low)
+        for part in low.reachable(lowered):  # report every schema that cannot run, once
+            if isinstance(part, L.Inst) and part.kind in ("basic", "automaton"):
+                c.check_impl(part)
+        if c.errors:
+            raise RSStaticError(c.errors)
+        root = c.build(lowered)
     for name, impl in sorted(impls.items()):
         info = model.schemas.get(name)
         if info is None:

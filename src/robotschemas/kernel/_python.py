@@ -17,17 +17,14 @@ import traceback
 from collections import deque
 from collections.abc import Iterator, Mapping, MutableMapping
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ..errors import RSError
 from ..expressions import Value
-from ._core import ABORT, EMPTY, OK, Binds, Proc, Slot, Watcher
+from ._core import ABORT, EMPTY, OK, Binds, EnvironmentServices, KernelServices, Proc, Slot, Watcher
 from ._leaves import pointer
 from ._operators import begin_instance
 from .api import Abort
-
-if TYPE_CHECKING:
-    from ._kernel import Kernel
 
 __all__ = ["EnvironmentContext", "PyProc", "SchemaContext", "rs_value"]
 
@@ -90,7 +87,7 @@ class _Pending(Watcher):
 class _Base:
     """What schema and environment contexts share: clock, world, randomness, notes."""
 
-    k: Kernel
+    k: KernelServices
 
     def alive(self) -> bool:
         raise NotImplementedError
@@ -296,7 +293,9 @@ class EnvironmentContext(_Base):
     output q, ``env.outputs`` lists every ``(port, value, time)`` read so far; plus
     ``now``, ``sleep``, ``sleep_until``, ``world``, ``random`` and ``log``."""
 
-    def __init__(self, k: Kernel, name: str) -> None:
+    k: EnvironmentServices
+
+    def __init__(self, k: EnvironmentServices, name: str) -> None:
         self.k = k
         self.name = name
         self._queues: dict[str, deque[Value]] = {p: deque() for p in k.plan.outs}
@@ -363,7 +362,8 @@ class PyProc(Proc):
             return
         self.params = params
         self.ctx = SchemaContext(self)
-        self.task = k.spawn_task(self._main(), f"{bp.schema}#{self.id}")
+        self.task = k.spawn_task(self._main(), f"{bp.schema}#{self.id}",
+                                 f"schema {bp.schema} (instance #{self.id})")
 
     async def _main(self) -> None:
         k = self.cx.k
@@ -375,12 +375,15 @@ class PyProc(Proc):
                 k.record_note(self, f"abort: {e.args[0]}")
             self._finish(ABORT, "abort")
         except asyncio.CancelledError:
-            raise
-        except Exception as e:
-            if not self.status:
-                tb = traceback.format_exc()
-                k.record_error(self, f"{type(e).__name__}: {e}", tb)
-                self._finish(ABORT, "error")
+            task = asyncio.current_task()
+            if self.status or k.finished or (task is not None and task.cancelling()):
+                raise  # killed by its context, or the run is over
+            # nobody cancelled it: the schema raised CancelledError itself
+            self._fail("CancelledError: raised by the schema itself (nothing cancelled it)")
+        except KeyboardInterrupt:
+            raise  # Ctrl-C stops the whole run (``Kernel.run``)
+        except BaseException as e:
+            self._fail(f"{type(e).__name__}: {e}")
         else:
             if isinstance(ret, Mapping) and not self.status:
                 try:
@@ -391,6 +394,12 @@ class PyProc(Proc):
                     self._finish(ABORT, "error")
                     return
             self._finish(OK, "self")
+
+    def _fail(self, message: str) -> None:
+        """The schema failed: record the error with its traceback; abort the SI."""
+        if not self.status:
+            self.cx.k.record_error(self, message, traceback.format_exc())
+            self._finish(ABORT, "error")
 
     def _finish(self, status: int, cause: str) -> None:
         if self.status or self.cx.k.finished:

@@ -1,53 +1,62 @@
 """Definition 7 at run time: identical terms in different components of one concurrent
-scope are ONE schema instance, decided exactly as the analyser's
-``semantics/sharing.py`` decides it.
+scope are ONE schema instance.  Which SIs are created, attached, killed for all holders
+and resolved is the rule book's round (``semantics.rules.share_round``), which the
+analyser's ``semantics/sharing.py`` applies to its states and this module to running
+processes.
 
 A :class:`ScopeProc` keeps a table of shared SIs, keyed by the shared subterm and the
 values of its free names.  An activation (a :class:`RefProc`) takes no step: like the
-analyser, the scope *normalises* after the step that activated it, and only activations
-still alive then count.  Normalising repeats until nothing changes:
+analyser, the scope *normalises* after the step that activated it (and at its own
+start, which includes its normalisation), repeating the round until it does nothing:
 
-1. new activations of a key with no SI create it; activations in the same step all
-   *co-create* it (on the slots of the first of their components); after an SI has
-   ended and its end has been seen, new activations that all sit in co-creating
-   components create a new SI (``A ; A`` is two instances), others attach to the old
-   one and end at once with its outcome;
-2. if fewer contexts hold a running SI than at the end of the last step, one of them was
-   killed: the SI is killed for every context, and the others see it end ``KILLED``;
-3. activations of a SI that has ended end with its status and (renamed) bindings.
+1. create the first SI that new activations ask for (all its activations co-create
+   it, on the slots of the first of their components);
+2. kill for every context a running SI that fewer contexts hold than at the end of the
+   last step (one of them was killed); the others see it end ``KILLED``;
+3. end the activations of SIs that have ended with their status and (renamed)
+   bindings.
 
-Reference counts are committed when the kernel has settled the whole step.  When the
-scope ends, shared SIs still running are killed with it.
+Holder counts are committed when the kernel has settled the whole step.  When the scope
+ends, shared SIs still running are killed with it.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Any
 
 from ..expressions import Value
+from ..semantics.rules import (
+    MAX_SHARE_RESOLVES,
+    Holder,
+    SharedSI,
+    share_loop_message,
+    share_round,
+)
 from ._core import ABORT, KILLED, Binds, Ctx, Proc, Slot
 from ._operators import ConcProc, spawn
 
 __all__ = ["Entry", "RefProc", "ScopeProc"]
 
-
 class Entry:
     """One shared SI; it is the SI's parent (the SI belongs to the scope)."""
 
-    __slots__ = ("count", "creators", "depth", "done", "key", "refs", "scope", "settled",
-                 "si", "status")
+    __slots__ = ("count", "creators", "done", "key", "refs", "scope", "seen", "si", "status")
 
     def __init__(self, scope: ScopeProc, key: object, creators: frozenset[int]) -> None:
         self.scope = scope
         self.key = key
         self.creators = creators
-        self.depth = scope.depth
         self.refs: list[RefProc] = []  # attached, alive
         self.count = 0  # attached contexts when the last step was settled
         self.done = False  # the SI has ended
         self.status = 0  # the outcome its contexts see (KILLED if killed for all)
-        self.settled = False  # its end has been seen: later activations are new ones
+        self.seen = False  # its end has been seen: later activations are new ones
         self.si: Proc | None = None
+
+    @property
+    def depth(self) -> int:
+        return self.scope.depth
 
     def children_ended(self, children: list[Proc]) -> None:
         self.child_ended(children[0])
@@ -57,6 +66,13 @@ class Entry:
         self.status = child.status
         self.scope.mark()
 
+    def replace_child(self, old: Proc, new: Proc) -> None:
+        if self.si is old:
+            self.si = new
+
+    def view(self) -> SharedSI:
+        return SharedSI(not self.done, self.seen, self.creators, self.count)
+
 
 #: the kinds of scope whose ending waits for their normalisation
 DEFERRING = ("#", "net", "asm")
@@ -65,16 +81,18 @@ DEFERRING = ("#", "net", "asm")
 class ScopeProc(ConcProc):
     """A concurrent composition that owns a table of shared SIs."""
 
-    __slots__ = ("comp_cx", "comp_ports", "deferred", "dirty", "fresh", "table", "touched")
+    __slots__ = ("comp_cx", "comp_ports", "deferred", "dirty", "fresh", "resolves", "table",
+                 "touched")
 
     def _setup(self, inner: Ctx) -> None:
         self.table: dict[object, Entry] = {}
         self.comp_ports: list[dict[str, Slot]] = []
         self.comp_cx: list[Ctx] = []
-        self.fresh: list[RefProc] = []  # activations not normalised yet
+        self.fresh: list[RefProc] = []  # activations not attached yet
         self.dirty = False
         self.touched = False
         self.deferred: list[Proc] | None = None  # ends waiting for the normalisation
+        self.resolves = 0  # resolution passes in this step (the zero-time limit)
 
     def _cx(self, i: int, inner: Ctx, ports: dict[str, Slot]) -> Ctx:
         shares = dict(inner.shares)
@@ -83,6 +101,14 @@ class ScopeProc(ConcProc):
         self.comp_ports.append(ports)
         self.comp_cx.append(cx)
         return cx
+
+    def _started(self) -> None:
+        """The start of a scope includes its normalisation and what follows from it,
+        as the analyser's start of a term does: ``NULL # ((ABORT, ABORT) : INF)`` sees
+        its right side end abort (the shared ABORT) at the same time as NULL."""
+        ConcProc._started(self)
+        if not self.status and (self.dirty or self.deferred):
+            self.cx.k.settle_inside(self)
 
     def mark(self) -> None:
         k = self.cx.k
@@ -104,7 +130,7 @@ class ScopeProc(ConcProc):
         other parts in this same step, and which parts end together decides a ``#``
         (``(NULL # ABORT) # ABORT``, whose two ABORTs are one SI, ends abort) and
         whether a network ended only by kills from another context (``KILLED``).  Until
-        then the parts that ended wait in ``deferred``; ``Kernel.settle`` calls
+        then the parts that ended wait in ``deferred``; the kernel's settle calls
         :meth:`resettle` once the scope has normalised and the ends and decisions
         inside it are in.  ``##`` decides at once (only P's end matters)."""
         if self.bp.kind in DEFERRING and self.dirty and ended_now and not self.status:
@@ -127,59 +153,73 @@ class ScopeProc(ConcProc):
             self._settle(ended)
 
     # ----------------------------------------------------------- normalising
+    def _holders(self, fresh: list[RefProc]) -> dict[object, Holder]:
+        count: dict[object, int] = {}
+        where: dict[object, frozenset[int]] = {}
+        for e in self.table.values():
+            for r in e.refs:
+                count[e.key] = count.get(e.key, 0) + 1
+                where[e.key] = where.get(e.key, frozenset()) | r.comps
+        for r in fresh:
+            count[r.key] = count.get(r.key, 0) + 1
+            where[r.key] = where.get(r.key, frozenset()) | r.comps
+        return {k: Holder(n, where[k]) for k, n in count.items()}
+
     def normalise(self) -> None:
+        """Repeat the rule book's round until it does nothing."""
         self.dirty = False
-        for _ in range(10_000):
+        while True:
             if self.status:
                 return
             fresh = [r for r in self.fresh if not r.status]
+            holders = self._holders(fresh)
+            view = {k: e.view() for k, e in self.table.items()}
+            r = share_round(view, holders, sorted(holders, key=repr))
+            if r.create is not None:
+                mine = [x for x in fresh if x.key == r.create]
+                self.fresh = [x for x in self.fresh if x.key != r.create]
+                e = self._create(r.create, r.creators)
+                for x in mine:
+                    x.entry = e
+                    e.refs.append(x)
+                # its co-creators hold it from now on: one of them killed later in this
+                # same step kills it for every context (as in the analyser)
+                e.count = len(e.refs)
+                continue
             self.fresh = []
-            by_key: dict[object, list[RefProc]] = {}
-            for r in fresh:
-                by_key.setdefault(r.key, []).append(r)
-            changed = False
-            for key in sorted(by_key, key=repr):
-                refs = by_key[key]
-                members = frozenset().union(*(r.comps for r in refs))
-                e = self.table.get(key)
-                created = e is None or (e.done and e.settled and members <= e.creators)
-                if created:
-                    e = self._create(key, members)
-                    changed = True
-                assert e is not None
-                for r in refs:
-                    r.entry = e
-                    e.refs.append(r)
-                if created:
-                    # its co-creators hold it from now on: one of them killed later in
-                    # this same step kills it for every context (as in the analyser)
-                    e.count = len(e.refs)
-            for e in list(self.table.values()):
-                if not e.done and len(e.refs) < e.count:
-                    self._kill_for_all(e, "killed")
-                    changed = True
-            for e in list(self.table.values()):
-                if e.done and e.refs:
-                    si = e.si
-                    assert si is not None
-                    refs, e.refs = e.refs, []
-                    for r in refs:
-                        r.end(e.status, r.mapped(si.binds), "shared")
-                    changed = True
-            if changed:  # an end seen: activations from now on are new ones
+            for x in fresh:  # every other activation attaches to its key's SI
+                e = self.table[x.key]
+                x.entry = e
+                e.refs.append(x)
+            for key in r.kill:
+                self._kill_for_all(self.table[key], "killed")
+            for key in r.resolve:
+                e = self.table[key]
+                si = e.si
+                assert si is not None
+                refs, e.refs = e.refs, []
+                for x in refs:
+                    if not x.status:
+                        x.end(e.status, x.mapped(si.binds), "shared")
+            if r.resolve:  # the ends are seen: activations from now on are new ones
                 for e in self.table.values():
-                    if e.done and not e.refs:
-                        e.settled = True
-            if not self.fresh:
+                    if e.done:
+                        e.seen = True
+                self.resolves += 1
+                if self.resolves > MAX_SHARE_RESOLVES:
+                    self.cx.k.record_error(self, share_loop_message())
+                    self._finish(ABORT)
+                    return
+            if not (r.kill or r.resolve):
                 return
-        raise RuntimeError("Definition 7 normalisation does not settle")
 
     def commit(self) -> None:
         """The step is settled: remember how many contexts hold each shared SI."""
         self.touched = False
+        self.resolves = 0
         for e in self.table.values():
             if e.done:
-                e.settled = True
+                e.seen = True
             else:
                 e.count = len(e.refs)
 
@@ -242,6 +282,12 @@ class ScopeProc(ConcProc):
             out.update((n, v) for n, v in e.si.current_binds().items()
                        if not n.startswith("__r"))
         return out
+
+    def children(self) -> Iterator[Proc]:
+        yield from ConcProc.children(self)
+        for e in self._running_entries():
+            assert e.si is not None
+            yield e.si
 
     def halt_children(self, cause: str) -> None:
         ConcProc.halt_children(self, cause)

@@ -27,11 +27,13 @@ Examples
 from __future__ import annotations
 
 import math
+import time
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from .._limits import deep_recursion
 from ..errors import RSRuntimeError
 from ..expressions import Value, format_value
 from ..loader import resolve_target
@@ -131,8 +133,12 @@ def trace_labels(trace: Trace) -> tuple[list[LabelStep], str, float]:
 class _Walker:
     """The analyser's LTS of one term, explored only along a trace."""
 
-    def __init__(self, node: Node, model: Model, compiler: Compiler, max_states: int) -> None:
+    def __init__(self, node: Node, model: Model, compiler: Compiler, max_states: int,
+                 max_live: int | None = None, timeout: float | None = None) -> None:
         self.node = node
+        self.max_live = max_live if compiler.may_grow else None
+        self.deadline = None if timeout is None else time.monotonic() + timeout
+        self.why = ""  # why the last closure gave up
         self.ctx = Ctx(timed=True)
         self.ins, self.outs = node.ins, node.outs
         self.ports = node.ins + node.outs
@@ -178,14 +184,27 @@ class _Walker:
         return out
 
     def closure(self, states: set[RootState]) -> set[RootState] | None:
+        """``states`` closed under tau; None (with :attr:`why`) past a bound."""
         seen = set(states)
         todo = deque(states)
         while todo:
             s = todo.popleft()
+            if self.deadline is not None and time.monotonic() > self.deadline:
+                self.why = "the time bound (--timeout) was reached"
+                return None
+            ts = s[0]
+            if self.max_live is not None and ts[0] is not ENDED \
+                    and ts[0].live(ts) > self.max_live:
+                self.why = (f"a state of the semantics along this run has "
+                            f"more than {self.max_live} live instances (--max-live)")
+                return None
             for label, t in self.moves(s):
                 if label == TAU and t not in seen:
                     seen.add(t)
                     if len(seen) > self.max_states:
+                        self.why = (f"more than {self.max_states} states "
+                                    "are reachable without a visible label (raise "
+                                    "--max-states)")
                         return None
                     todo.append(t)
         return seen
@@ -251,9 +270,19 @@ def _status_of(ts: State) -> str:
 
 
 def conforms(program: str | A.Program, name: str | None, trace: Trace, *,
-             term: str | None = None, max_states: int = 200_000) -> Conformance:
+             term: str | None = None, max_states: int = 200_000,
+             max_live: int | None = 1_000, timeout: float | None = None) -> Conformance:
     """Whether ``trace`` (recorded by the kernel) is a behaviour of definition ``name``
-    (or of ``term``) of ``program``, in the timed semantics."""
+    (or of ``term``) of ``program``, in the timed semantics.  ``max_states`` bounds the
+    states reachable between two labels, ``max_live`` the live instances of one state,
+    ``timeout`` the seconds the check may take; passing a bound is inconclusive."""
+    with deep_recursion():
+        return _conforms(program, name, trace, term, max_states, max_live, timeout)
+
+
+def _conforms(program: str | A.Program, name: str | None, trace: Trace, term: str | None,
+              max_states: int, max_live: int | None, timeout: float | None
+              ) -> Conformance:
     prog = parse_program(program) if isinstance(program, str) else program
     if name is None and term is None:
         name = trace.header.get("definition")
@@ -265,16 +294,15 @@ def conforms(program: str | A.Program, name: str | None, trace: Trace, *,
     steps, status, _ = trace_labels(trace)
     labels = [s.label for s in steps]
     events = trace.events()
-    walker = _Walker(node, model, compiler, max_states)
+    walker = _Walker(node, model, compiler, max_states, max_live, timeout)
     try:
         current = walker.closure(walker.initial())
         if current is None:
-            return Conformance(None, labels, 0, _too_big(max_states))
+            return Conformance(None, labels, 0, walker.why)
         for i, step in enumerate(steps):
             nxt = walker.closure(walker.after(current, step.label))
             if nxt is None:
-                return Conformance(None, labels, i, _too_big(max_states), i,
-                                   time=step.time)
+                return Conformance(None, labels, i, walker.why, i, time=step.time)
             if not nxt:
                 possible = walker.observable(current)
                 event = events[step.event] if step.event >= 0 else None
@@ -285,10 +313,10 @@ def conforms(program: str | A.Program, name: str | None, trace: Trace, *,
                     + hint, i, event, step.time, possible)
             current = nxt
     except (ZeroTimeLoop, RSRuntimeError) as e:
-        return Conformance(None, labels, 0, f"inconclusive: the semantics cannot be "
+        return Conformance(None, labels, 0, f"the semantics cannot be "
                            f"explored: {e}")
     except RecursionError:
-        return Conformance(None, labels, 0, "inconclusive: the states of the semantics "
+        return Conformance(None, labels, 0, "the states of the semantics "
                            "along this run nest too deeply to explore")
     want = "running" if status in ("running", "stuck") else status
     reached = {_status_of(ts) for ts, _ in current}
@@ -300,11 +328,6 @@ def conforms(program: str | A.Program, name: str | None, trace: Trace, *,
     return Conformance(True, labels, len(steps),
                        f"the run is a behaviour of the semantics ({len(steps)} labels, "
                        f"{sum(1 for s in steps if s.label == TICK)} ticks)")
-
-
-def _too_big(n: int) -> str:
-    return (f"inconclusive: more than {n} states are reachable without a visible label "
-            "(raise max_states)")
 
 
 def _hint(label: str, walker: _Walker, possible: Sequence[str]) -> str:

@@ -119,6 +119,9 @@ class Ctx:
     depth: int = 0
     #: the Definition 7 scope whose references are being resolved (None: any scope's)
     resolving: int | None = None
+    #: references resolved so far (a resolution can leave a state equal to what it was:
+    #: an activation that ends and starts again; this tells that it happened)
+    resolutions: int = 0
 
     def problem(self, err: RSRuntimeError) -> None:
         if len(self.problems) < 100:

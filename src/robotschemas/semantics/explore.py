@@ -21,7 +21,6 @@ Examples
 from __future__ import annotations
 
 import gc
-import sys
 import time
 from collections import deque
 from collections.abc import Callable
@@ -29,6 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._limits import deep_recursion
 from ..errors import RSRuntimeError, Span
 from ..expressions import Value, format_value
 from ..syntax.model import Model
@@ -92,6 +92,14 @@ def explore(
     compiler: Compiler | None = None,
 ) -> Exploration:
     """Breadth-first exploration of the LTS of ``node`` (compiled from ``model``)."""
+    with deep_recursion():
+        return _explore(node, model, timed, max_states, max_live, max_transitions, progress,
+                        compiler)
+
+
+def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: int | None,
+             max_transitions: int | None, progress: Progress | None,
+             compiler: Compiler | None) -> Exploration:
     if max_states < 1:
         raise ValueError("max_states must be at least 1")
     began = time.perf_counter()
@@ -243,8 +251,6 @@ def explore(
                 return
             if progress is not None and count % 5000 == 0:
                 progress(len(states), len(src), len(queue))
-    old_limit = sys.getrecursionlimit()
-    sys.setrecursionlimit(max(old_limit, 6_000))  # deep states: `::` nests networks
     gc_was_on = gc.isenabled()
     gc.disable()  # states are acyclic tuples: collecting them is wasted work
     try:
@@ -256,7 +262,6 @@ def explore(
                 complete = False
                 reason = DEEP
     finally:
-        sys.setrecursionlimit(old_limit)
         if gc_was_on:
             gc.enable()
     frontier.update(queue)

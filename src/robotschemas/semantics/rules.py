@@ -35,6 +35,7 @@ from ..errors import RSRuntimeError
 __all__ = [
     "ABORT",
     "KILLED",
+    "MAX_SHARE_RESOLVES",
     "MAX_ZERO_TIME_STARTS",
     "OK",
     "RUNNING",
@@ -136,16 +137,32 @@ def concurrent_end(kind: str, statuses: Sequence[int], ended_now: Iterable[int]
 MAX_ZERO_TIME_STARTS = 1000
 
 
+#: how many times one sharing scope may resolve activations of ended SIs in one step
+#: before it is reported as a zero-time loop (shared SIs whose activations restart one
+#: another forever: ``(IN[a]<v>, IN[a]<v> :; ABORT)`` once the shared ``IN`` has ended)
+#: and ends abort.  Lower than :data:`MAX_ZERO_TIME_STARTS`, so that such a loop is
+#: caught by its scope, in both engines, before any one of its parts
+MAX_SHARE_RESOLVES = 500
+
+
 class ZeroTimeLoop(RSRuntimeError):
     """A process restarted itself over and over without any step in between
     (run-time unguarded recursion, e.g. ``X[t] = DELAY[t] ; X[t]`` with t = 0)."""
 
 
 def zero_time_message(what: str) -> str:
-    """The message both engines give when ``what`` passes the zero-time limit."""
+    """The message both engines give when ``what`` passes the zero-time limit (the
+    process then ends abort, as a run-time error does)."""
     return (f"{what} restarts itself forever without taking a step (more than "
             f"{MAX_ZERO_TIME_STARTS} recursive starts in one step: unguarded recursion "
             "at run time)")
+
+
+def share_loop_message() -> str:
+    """The message both engines give when a scope passes :data:`MAX_SHARE_RESOLVES`."""
+    return (f"shared SIs restart one another forever without taking a step (more than "
+            f"{MAX_SHARE_RESOLVES} resolutions of ended shared SIs in one step: "
+            "unguarded recursion at run time)")
 
 
 # ---------------------------------------------------------------- Definition 7

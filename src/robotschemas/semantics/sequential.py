@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from ..errors import RSRuntimeError
+from ..errors import NO_SPAN, RSRuntimeError, Span
 from ..expressions import Value, evaluate
 from ..syntax import ast as A
 from .core import (
@@ -42,12 +42,16 @@ from .rules import (
 __all__ = ["InstanceNode", "SeqNode", "ZeroTimeLoop"]
 
 
-def _recursive_start(ctx: Ctx, what: str) -> None:
-    """Count one recursive start (the zero-time limit of the rule book)."""
+def _over_limit(ctx: Ctx, what: str, span: Span = NO_SPAN) -> bool:
+    """Count one recursive start (the zero-time limit of the rule book): True when it
+    passes the limit, which is then recorded as a run-time error (the start ends
+    abort, as in the kernel)."""
     ctx.depth += 1
     if ctx.depth > MAX_ZERO_TIME_STARTS:
-        ctx.depth = 0
-        raise ZeroTimeLoop(zero_time_message(what))
+        ctx.depth -= 1
+        ctx.problem(ZeroTimeLoop(zero_time_message(what), span))
+        return True
+    return False
 
 
 class SeqNode(Node):
@@ -87,7 +91,8 @@ class SeqNode(Node):
 
     def start(self, env: Mapping[str, Value], ctx: Ctx) -> list[State]:
         if self.loop:
-            _recursive_start(ctx, f"'{self.loop}'")
+            if _over_limit(ctx, f"'{self.loop}'"):
+                return [ended(ABORT)]
             try:
                 return self._start(env, ctx)
             finally:
@@ -226,7 +231,8 @@ class InstanceNode(Node):
             return [ended(ABORT)]
         if not self.recursive:
             return [self._wrapped(bs) for bs in self.body.start(body_env, ctx)]
-        _recursive_start(ctx, f"'{self.schema}'")
+        if _over_limit(ctx, f"'{self.schema}'"):
+            return [ended(ABORT)]
         try:
             firsts = self.body.start(body_env, ctx)
         finally:

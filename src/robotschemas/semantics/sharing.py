@@ -27,6 +27,7 @@ from typing import Any
 from ..expressions import Value
 from .concurrent import ConcNode
 from .core import (
+    ABORT,
     KILLED,
     Binds,
     Ctx,
@@ -41,13 +42,19 @@ from .core import (
     project,
     refresh,
 )
-from .rules import Holder, SharedSI, ZeroTimeLoop, share_round
+from .rules import (
+    MAX_SHARE_RESOLVES,
+    Holder,
+    SharedSI,
+    ZeroTimeLoop,
+    share_loop_message,
+    share_round,
+)
 
 __all__ = ["ScopeNode", "SharedRef"]
 
 Key = tuple[int, tuple[Value | None, ...]]  # shared term id, values of its free names
 Entry = tuple[Key, frozenset[int], State, int]  # key, creators, SI state, live refs
-MAX_ROUNDS = 50
 
 
 class SharedRef(Node):
@@ -88,6 +95,7 @@ class SharedRef(Node):
             return [st]  # only its own scope resolves it (see ScopeNode._refresh_all)
         entry = self._table(ctx).get(st[1])
         if entry is not None and is_ended(entry[2]):
+            ctx.resolutions += 1
             return [ended(entry[2][1], self._map(entry[2][2]))]
         return [st]
 
@@ -136,15 +144,14 @@ class ScopeNode(ConcNode):
                    ctx: Ctx) -> list[State]:
         """Repeat the rule book's round (``rules.share_round``) until it does nothing;
         a creation whose SI can start in several ways forks the state."""
-        todo = [(comps, dict(entries))]
+        todo = [(comps, dict(entries), 0)]
         done: list[State] = []
-        rounds = 0
         while todo:
-            comps, table = todo.pop()
-            rounds += 1
-            if rounds > MAX_ROUNDS * 10:
-                raise ZeroTimeLoop("shared SIs restart each other forever without taking a "
-                                   "step (unguarded recursion at run time)")
+            comps, table, resolves = todo.pop()
+            if resolves > MAX_SHARE_RESOLVES:
+                ctx.problem(ZeroTimeLoop(share_loop_message()))
+                done.append(self._aborted(comps, table, ctx))
+                continue
             holders = self._holders(comps, table)
             view = {k: SharedSI(not is_ended(e[2]), e[3] < 0, e[1], max(e[3], 0))
                     for k, e in table.items()}
@@ -161,9 +168,9 @@ class ScopeNode(ConcNode):
                 for f in firsts[1:]:
                     t2 = dict(table)
                     t2[key] = (key, r.creators, f, count)
-                    todo.append((comps, t2))
+                    todo.append((comps, t2, resolves))
                 table[key] = (key, r.creators, firsts[0], count)
-                todo.append((comps, table))
+                todo.append((comps, table, resolves))
                 continue
             for key in r.kill:  # a holder was killed: the SI is killed for every context
                 e = table[key]
@@ -172,14 +179,19 @@ class ScopeNode(ConcNode):
                 table[key] = (key, e[1], ended(KILLED, binds), 0)
             resolved = False
             if r.resolve:
+                before = ctx.resolutions
                 with self._pushed(table, ctx):
                     options = self._refresh_all(comps, table, ctx)
-                if len(options) > 1 or options[0] != (comps, table):
-                    todo.extend(options[1:])
+                # an activation that ended and started again can leave the state as it
+                # was: the count of resolutions tells that something happened
+                if len(options) > 1 or options[0] != (comps, table) \
+                        or ctx.resolutions > before:
+                    todo.extend((c, t, resolves + 1) for c, t in options[1:])
                     comps, table = options[0]
                     resolved = True
+                    resolves += 1
             if r.kill or resolved:
-                todo.append((comps, table))
+                todo.append((comps, table, resolves))
                 continue
             # settled: remember the live reference counts; -1 marks "ended and seen:
             # references that appear from now on are new activations"
@@ -188,6 +200,16 @@ class ScopeNode(ConcNode):
                      for k, e in table.items()}
             done.append(self._settle_scope(comps, slots, final, were, ctx))
         return done
+
+    def _aborted(self, comps: tuple[State, ...], table: dict[Key, Entry], ctx: Ctx
+                 ) -> State:
+        """The scope ended abort by the zero-time limit, with every part killed."""
+        with self._pushed(table, ctx):
+            binds = self._binds(comps, ctx)
+            for e in table.values():
+                if not is_ended(e[2]):
+                    binds = merge_binds(binds, e[2][0].kill(e[2], ctx))
+        return ended(ABORT, project(binds, self.needed))
 
     def _holders(self, comps: tuple[State, ...], table: dict[Key, Entry]) -> dict[Key, Holder]:
         """The live references to this scope's shared SIs: how many, and where (those
@@ -360,6 +382,7 @@ class ScopeNode(ConcNode):
 
     def refresh(self, st: State, ctx: Ctx) -> list[State]:
         """An outer scope resolved some of its references inside this one."""
+        before = ctx.resolutions
         table = self._table_of(st)
         options: list[tuple[State, ...]] = [()]
         for c in st[1]:
@@ -368,7 +391,8 @@ class ScopeNode(ConcNode):
         for k, e in list(table.items()):
             if not is_ended(e[2]):
                 table[k] = (k, e[1], refresh(e[2], ctx)[0], e[3])
-        if len(options) == 1 and options[0] == st[1] and table == self._table_of(st):
+        if len(options) == 1 and options[0] == st[1] and table == self._table_of(st) \
+                and ctx.resolutions == before:
             return [st]
         were = frozenset(i for i, c in enumerate(st[1]) if is_ended(c))
         out: list[State] = []
