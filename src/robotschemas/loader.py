@@ -149,3 +149,13 @@ def explore_definition(program: A.Program | str, name: str, **options: Any) -> E
     model, term = resolve_target(program_of(program), name, None)
     compiler = Compiler(model)
     return explore(compiler.term(term), model, compiler=compiler, **options)
+
+
+def _behaviour_tree(path: str, text: str, options: Mapping[str, Any]) -> str:
+    """BehaviorTree.CPP XML (``robotschemas.bt``), imported when first needed."""
+    from .bt.importer import import_tree
+
+    return import_tree(path, text, options)
+
+
+register_front_end(".xml", _behaviour_tree)

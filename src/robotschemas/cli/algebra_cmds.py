@@ -9,7 +9,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
-from .common import CommandError, emit_json, load
+from .common import CommandError, add_importer_options, emit_json, importer_options, load
 
 __all__ = ["register"]
 
@@ -42,6 +42,7 @@ def register(sub: Any) -> None:
     p.add_argument("--no-check", action="store_true",
                    help="do not re-check each step semantically (faster, less safe)")
     p.add_argument("--json", action="store_true")
+    add_importer_options(p)
     p.set_defaults(handler=cmd_simplify)
 
 
@@ -128,7 +129,7 @@ def cmd_simplify(args: argparse.Namespace) -> int:
 
     if (args.name is None) == (args.expr is None):
         raise CommandError("rs: error: give either a definition NAME or -e TERM")
-    loaded = load(args.file)
+    loaded = load(args.file, options=importer_options(args))
     model, term = resolve_target(loaded.program, args.name, args.expr)
     if args.name is not None:
         body = model.schemas[args.name].body

@@ -15,8 +15,9 @@ from ..syntax import ast as A
 from ..syntax.check import CheckResult, check_program
 from ..syntax.parser import parse_program
 
-__all__ = ["CommandError", "Loaded", "at_least_one", "emit_json", "load", "non_negative",
-           "positive", "print_diagnostics", "read_text"]
+__all__ = ["CommandError", "Loaded", "add_importer_options", "at_least_one", "emit_json",
+           "importer_options", "load", "non_negative", "positive", "print_diagnostics",
+           "read_text"]
 
 
 class CommandError(Exception):
@@ -53,9 +54,19 @@ def read_text(path: str) -> str:
         raise CommandError(f"rs: error: cannot read {path}: {e.strerror}") from None
 
 
-def print_diagnostics(diags: list[Diagnostic], source: str | None) -> None:
+def print_diagnostics(diags: list[Diagnostic], source: str | None,
+                      path: str | None = None) -> None:
+    """Print ``diags`` with excerpts of ``source`` (the text of ``path``); a diagnostic
+    located in another file (a models file, a control library) quotes that file."""
     for d in diags:
-        sys.stderr.write(render_diagnostic(d, source) + "\n")
+        text = source
+        if path is not None and d.span.file not in (path, "<stdin>"):
+            try:
+                with open(d.span.file, encoding="utf-8") as f:
+                    text = f.read()
+            except (OSError, UnicodeDecodeError):
+                text = None
+        sys.stderr.write(render_diagnostic(d, text) + "\n")
 
 
 def load(path: str, *, require_clean: bool = True, quiet: bool = False,
@@ -68,7 +79,7 @@ def load(path: str, *, require_clean: bool = True, quiet: bool = False,
         source = translate(name, original, options)
     except RSSyntaxError as e:
         if not quiet:
-            print_diagnostics([e.diagnostic], original)
+            print_diagnostics([e.diagnostic], original, name)
         raise CommandError("", 2) from None
     try:
         program = parse_program(source, name)
@@ -86,6 +97,33 @@ def load(path: str, *, require_clean: bool = True, quiet: bool = False,
 
 def emit_json(obj: Any) -> None:
     sys.stdout.write(json.dumps(obj, indent=2, sort_keys=False) + "\n")
+
+
+# ------------------------------------------------------------ front-end options
+
+def add_importer_options(p: argparse.ArgumentParser) -> None:
+    """The options of the behaviour-tree importer, for a command that reads a program
+    (they matter only for ``.xml`` files; docs/bt.md)."""
+    g = p.add_argument_group("behaviour trees (FILE.xml, BehaviorTree.CPP)")
+    g.add_argument("--models", action="append", default=[], metavar="FILE.xml",
+                   help="a TreeNodesModel file declaring the custom nodes and their ports "
+                   "(repeatable)")
+    g.add_argument("--controls", action="append", default=[], metavar="FILE.rs",
+                   help="an RS library of control and decorator nodes (repeatable)")
+    g.add_argument("--tick-ms", type=positive, default=100.0, metavar="MS",
+                   help="milliseconds per RS time unit, for msec attributes (default 100)")
+    g.add_argument("--leaf-model", action="append", default=[], metavar="KIND=MODEL",
+                   help="restrict abstract leaves: KIND is action, condition or a node ID; "
+                   "MODEL is abstract, instant, success or failure (repeatable)")
+
+
+def importer_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The importer's options from a command's arguments (see
+    :func:`add_importer_options`); empty for a command without them."""
+    if not hasattr(args, "tick_ms"):
+        return {}
+    return {"models": list(args.models), "controls": list(args.controls),
+            "tick_ms": args.tick_ms, "leaf_model": list(args.leaf_model)}
 
 
 # ------------------------------------------------------------ argument types

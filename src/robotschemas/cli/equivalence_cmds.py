@@ -18,7 +18,7 @@ from ..equivalence import (
 )
 from ..equivalence.aut import AutFormatError
 from ..semantics.explore import Exploration
-from .common import CommandError, emit_json
+from .common import CommandError, emit_json, importer_options
 from .semantics_cmds import add_exploration_options, explore_target
 
 __all__ = ["register"]
@@ -117,7 +117,7 @@ def _equal_algebraic(args: argparse.Namespace,
     from ..syntax.printer import format_term
     from .common import load
 
-    loaded = load(args.file)
+    loaded = load(args.file, options=importer_options(args))
     results = []
     for name, expr, _ in ops:
         model, term = resolve_target(loaded.program, name, expr)

@@ -17,8 +17,10 @@ from ..errors import RSError, RSStaticError
 from ..expressions import format_value
 from .common import (
     CommandError,
+    add_importer_options,
     at_least_one,
     emit_json,
+    importer_options,
     load,
     non_negative,
     positive,
@@ -32,7 +34,7 @@ def register(sub: Any) -> None:
     p = sub.add_parser("run", help="run a plan in the kernel (virtual time by default)",
                        description="Run definition NAME of FILE (or -e TERM) with its basic "
                        "schemas in Python (--schemas), in virtual time or in real time.")
-    p.add_argument("file", help="an RS file")
+    p.add_argument("file", help="an RS file (or a BehaviorTree.CPP .xml tree)")
     p.add_argument("name", nargs="?", help="the definition to run")
     p.add_argument("-e", dest="expr", metavar="TERM", help="run this term instead")
     p.add_argument("--schemas", action="append", default=[], metavar="MODULE.py",
@@ -55,6 +57,7 @@ def register(sub: Any) -> None:
     p.add_argument("--trace", metavar="F.json", help="save every event as JSON")
     p.add_argument("--timeline", metavar="F.svg", help="draw the run (svg, png or pdf)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_importer_options(p)
     p.set_defaults(handler=cmd_run)
 
     p = sub.add_parser("conform", help="is a recorded run a behaviour of the semantics",
@@ -68,6 +71,7 @@ def register(sub: Any) -> None:
                    help="states reachable between two labels before giving up "
                    "(default 200000)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_importer_options(p)
     p.set_defaults(handler=cmd_conform)
 
 
@@ -85,7 +89,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     if (args.name is None) == (args.expr is None):
         raise CommandError("rs: error: give either a definition NAME or -e TERM")
-    loaded = load(args.file)
+    loaded = load(args.file, options=importer_options(args))
     schemas = _schemas(args.schemas)
     live = None
     if args.realtime and not args.json and sys.stderr.isatty():
@@ -152,7 +156,7 @@ def cmd_conform(args: argparse.Namespace) -> int:
     from ..kernel import Trace
     from ..kernel.conform import conforms
 
-    loaded = load(args.file)
+    loaded = load(args.file, options=importer_options(args))
     trace = Trace.load(args.trace)
     name = None if args.name == "-" else args.name
     term = trace.header.get("term") if name is None else None

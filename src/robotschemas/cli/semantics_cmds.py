@@ -14,7 +14,15 @@ from ..semantics.analysis import analyse, parse_trace, stuck_states
 from ..semantics.compile import Compiler
 from ..semantics.explore import Exploration, Progress, explore
 from ..semantics.lts import ABORT, OK
-from .common import CommandError, at_least_one, emit_json, load, print_diagnostics
+from .common import (
+    CommandError,
+    add_importer_options,
+    at_least_one,
+    emit_json,
+    importer_options,
+    load,
+    print_diagnostics,
+)
 
 __all__ = ["add_exploration_options", "explore_target", "register"]
 
@@ -28,10 +36,11 @@ def add_exploration_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-live", type=at_least_one, default=1_000, metavar="N",
                    help="do not expand states with more than N live instances "
                    "(default 1000)")
+    add_importer_options(p)
 
 
 def _add_target(p: argparse.ArgumentParser) -> None:
-    p.add_argument("file", help="an RS file")
+    p.add_argument("file", help="an RS file (or a BehaviorTree.CPP .xml tree)")
     p.add_argument("name", nargs="?", help="the definition to explore")
     p.add_argument("-e", dest="expr", metavar="TERM",
                    help="explore this term (in the context of FILE) instead of a definition")
@@ -85,7 +94,7 @@ def explore_target(path: str, name: str | None, expr: str | None,
     """Load ``path``, resolve NAME or ``-e TERM`` and explore it with the options."""
     if (name is None) == (expr is None):
         raise CommandError("rs: error: give either a definition NAME or -e TERM")
-    loaded = load(path)
+    loaded = load(path, options=importer_options(args))
     try:
         model, term = resolve_target(loaded.program, name, expr)
     except RSStaticError as e:

@@ -7,20 +7,30 @@ import sys
 from typing import Any
 
 from ..errors import RSSyntaxError
+from ..loader import front_end_for, translate
 from ..syntax import ast as A
 from ..syntax.check import check_program
 from ..syntax.model import Model
 from ..syntax.parser import parse_program
 from ..syntax.printer import format_program
-from .common import CommandError, emit_json, print_diagnostics, read_text
+from .common import (
+    CommandError,
+    add_importer_options,
+    emit_json,
+    importer_options,
+    print_diagnostics,
+    read_text,
+)
 
 __all__ = ["definition_summary", "register"]
 
 
 def register(sub: Any) -> None:
     p = sub.add_parser("check", help="check a program for syntax and static errors")
-    p.add_argument("file", help="an RS file ('-' for standard input)")
+    p.add_argument("file", help="an RS file ('-' for standard input), or a "
+                   "BehaviorTree.CPP .xml tree")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_importer_options(p)
     p.set_defaults(handler=cmd_check)
 
     p = sub.add_parser("fmt", help="print a program in canonical form")
@@ -33,17 +43,22 @@ def register(sub: Any) -> None:
     p = sub.add_parser("defs", help="list a program's definitions: ports and operators")
     p.add_argument("file")
     p.add_argument("--json", action="store_true")
+    add_importer_options(p)
     p.set_defaults(handler=cmd_defs)
 
 
 def cmd_check(args: argparse.Namespace) -> int:
     source = read_text(args.file)
     name = "<stdin>" if args.file == "-" else args.file
+    original = source
     try:
+        source = translate(name, source, importer_options(args))
         program = parse_program(source, name)
     except RSSyntaxError as e:
         diags = [e.diagnostic]
         defs: list[str] = []
+        if e.span.file != name or source is original:
+            source = original
     else:
         result = check_program(program)
         diags = result.diagnostics
@@ -52,7 +67,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     if args.json:
         emit_json({"ok": ok, "diagnostics": [d.to_json() for d in diags], "definitions": defs})
     else:
-        print_diagnostics(diags, source)
+        print_diagnostics(diags, source, name)
         if ok:
             warn = sum(d.severity == "warning" for d in diags)
             extra = f", {warn} warning{'s' * (warn != 1)}" if warn else ""
@@ -61,6 +76,9 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_fmt(args: argparse.Namespace) -> int:
+    if front_end_for(args.file) is not None:
+        raise CommandError(f"rs: error: rs fmt formats RS text; {args.file} is not RS "
+                           "(for a behaviour tree, rs bt import writes its RS program)")
     source = read_text(args.file)
     name = "<stdin>" if args.file == "-" else args.file
     try:
@@ -124,7 +142,7 @@ def definition_summary(model: Model) -> list[dict[str, Any]]:
 def cmd_defs(args: argparse.Namespace) -> int:
     from .common import load
 
-    loaded = load(args.file)
+    loaded = load(args.file, options=importer_options(args))
     rows = definition_summary(loaded.check.model)
     if args.json:
         emit_json(rows)

@@ -1,0 +1,1 @@
+"""Behaviour trees in: BehaviorTree.CPP XML imported as RS (``docs/bt.md``)."""
