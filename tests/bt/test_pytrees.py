@@ -18,6 +18,7 @@ from robotschemas.bt.runtime import Script
 
 from .helpers import by_tick, run_kernel, run_pytrees, trees
 
+
 def test_kernel_agrees_with_py_trees_on_generated_trees() -> None:
     seen = {"compared": 0, "ties": 0}
 

@@ -20,12 +20,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import RSError, RSSyntaxError, Span
 from .model import NodeModel
-from .nodes import LEAF_MODELS, Control, Mapper, Options
+from .nodes import LEAF_MODELS, Mapper, Options
 from .program import Program
+
+if TYPE_CHECKING:
+    from .controls import Library
 from .xmlread import read_document, read_models
 
 __all__ = ["OPTION_NAMES", "import_program", "import_tree", "options_from"]
@@ -72,7 +75,7 @@ def options_from(options: Mapping[str, Any]) -> Options:
             raise RSError(f"bad --leaf-model {spec!r}: expected KIND=MODEL or NODE=MODEL "
                           f"(KIND: action, condition; MODEL: {', '.join(LEAF_MODELS)})")
         leaf_model[key.strip()] = how
-    controls: dict[str, Control] = {}
+    controls: dict[str, Library] = {}
     if options.get("nav2", True):
         controls.update(nav2_controls())
     for path in _paths(options.get("controls")):

@@ -24,13 +24,17 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 from ..errors import RSSyntaxError
 from .model import Document, Element, NodeModel
 from .names import parse_number, rs_literal, rs_name
 from .program import LeafSchema, Program
 
-__all__ = ["BUILTIN", "CONTROL", "DECORATOR", "Mapper", "Options"]
+if TYPE_CHECKING:
+    from .controls import Library
+
+__all__ = ["BUILTIN", "CONTROL", "DECORATOR", "Mapper", "Options", "Scope"]
 
 CONTROL = ("Sequence", "SequenceWithMemory", "SequenceStar", "ReactiveSequence",
            "Fallback", "ReactiveFallback", "Parallel", "ParallelAll", "IfThenElse",
@@ -56,21 +60,7 @@ class Options:
     tick_ms: float = 100.0
     models: dict[str, NodeModel] = field(default_factory=dict)
     leaf_model: dict[str, str] = field(default_factory=dict)
-    controls: dict[str, Control] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class Control:
-    """A control or decorator node defined in an RS control library (``--controls``,
-    Nav2's): its definitions, written over the placeholder schemas ``Child1``,
-    ``Child2``, ... (and ``ChildN`` for the last child), and its attributes."""
-
-    name: str
-    children: tuple[int, int]  # the least and most children it takes (-1: any)
-    params: tuple[str, ...]
-    defaults: dict[str, str]
-    definitions: tuple[tuple[str, str, str], ...]  # (name, head, body) in the library
-    source: str
+    controls: dict[str, Library] = field(default_factory=dict)
 
 
 @dataclass

@@ -58,6 +58,10 @@ class Program:
         self.origin: dict[str, str] = {}
         self.trees: list[str] = []
         self.warnings: list[str] = []
+        #: statements of control libraries, copied once (automata, basic schemas)
+        self.library_statements: list[str] = []
+        self.copied_defs: set[str] = set()
+        self.main: str | None = None
         self._ports = 0
         self._hangs = 0
 
@@ -104,6 +108,7 @@ class Program:
         out.append(PRELUDE)
         for leaf in self.leaves.values():
             out.append(_leaf_decl(leaf))
+        out.extend(self.library_statements)
         out.extend(self.automata)
         for head, body, comment in self.defs:
             if comment:
