@@ -40,7 +40,7 @@ if TYPE_CHECKING:
 __all__ = ["Library", "expand_control", "load_controls", "nav2_controls"]
 
 PLACEHOLDER = re.compile(r"Child(\d+)$")
-PRELUDE_NAMES = ("BtHang", "BtIf")
+PRELUDE_NAMES = ("BtHang", "BtIf", "BtPick")
 
 
 class Library:

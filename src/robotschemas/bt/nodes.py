@@ -27,9 +27,11 @@ from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 from ..errors import RSSyntaxError
+from .blackboard import UNSET, Board, Site, condition
 from .model import Document, Element, NodeModel
 from .names import parse_number, rs_literal, rs_name
 from .program import LeafSchema, Program
+from .script import Script, ScriptError, parse_script, run_script
 
 if TYPE_CHECKING:
     from .controls import Library
@@ -66,11 +68,45 @@ class Options:
 @dataclass
 class Scope:
     """Where a node is being mapped: the prefix of generated names, the enclosing
-    subtrees (against recursion), and how a skipped child counts for its parent."""
+    subtrees (against recursion), how a skipped child counts for its parent, and how
+    the subtree's blackboard entries map to the tree's (port remapping)."""
 
     prefix: str
     stack: tuple[str, ...]
     neutral: str = "NULL"
+    keys: dict[str, str] = field(default_factory=dict)  # inner entry -> the tree's
+    parent: Scope | None = None
+    auto: bool = True
+    private: str = ""
+
+    def entry(self, key: str) -> str:
+        """The tree-level name of entry ``key`` (``@key``: the root blackboard's)."""
+        if key.startswith("@"):
+            return key[1:]
+        if key in self.keys:
+            return self.keys[key]
+        if self.parent is None:
+            return key
+        if self.auto:
+            return self.parent.entry(key)
+        return f"{self.private}.{key}"
+
+    def text(self, value: str) -> str:
+        """An attribute value with a ``{key}`` reference renamed to the tree's entry."""
+        v = value.strip()
+        if v.startswith("{") and v.endswith("}") and len(v) > 2:
+            return "{" + self.entry(v[1:-1]) + "}"
+        return value
+
+
+def _value(text: str) -> object:
+    """An attribute value as a blackboard value (a number, a boolean, a string)."""
+    n = parse_number(text)
+    if n is not None:
+        return n
+    if text.strip() in ("true", "false"):
+        return text.strip() == "true"
+    return text
 
 
 def _err(el: Element, message: str) -> RSSyntaxError:
@@ -101,7 +137,11 @@ class Mapper:
             "Timeout": self._timeout, "Delay": self._delay, "Sleep": self._sleep,
             "AlwaysSuccess": self._always, "AlwaysFailure": self._always,
             "SubTree": self._subtree, "SubTreePlus": self._subtree,
+            "Script": self._script, "ScriptCondition": self._script,
+            "SetBlackboard": self._set_blackboard, "UnsetBlackboard": self._set_blackboard,
+            "Precondition": self._precondition,
         }
+        self.board = Board("")
         for k in range(2, 7):
             self._handlers[f"Switch{k}"] = self._switch
 
@@ -109,22 +149,129 @@ class Mapper:
     def map_all(self) -> Program:
         for tid, root in self.doc.trees.items():
             name = rs_name(tid)
+            self.board = Board(name)
             body = self.node(root, Scope(name, (tid,)))
+            if self._finish_board(name):
+                body = f"{body} ## {name}_Blackboard"
             self.prog.define_as(name, f"[{body}]", f"{self.doc.file}:"
                                 f"{self.doc.tree_spans[tid].line}: <BehaviorTree ID=\"{tid}\">")
             self.prog.trees.append(name)
+        self.prog.main = self.doc.main
         self.finish_leaves()
         return self.prog
 
+    def _finish_board(self, tree: str) -> bool:
+        """Decide the tree's tracked entries; give every site its term; whether the
+        tree needs its blackboard automaton."""
+        board = self.board
+        board.infer()
+        for s in board.sites:
+            self.prog.set_body(s.name, board.site_term(s))
+            if not board.tracked(s):
+                self.prog.warnings.append(
+                    f"{s.where}: the script reads or writes a blackboard entry that leaves "
+                    "or the application set: it is abstract (any outcome may come)")
+        if not any(board.tracked(s) for s in board.sites):
+            return False
+        self.prog.automata.append(board.automaton(f"{tree}_Blackboard"))
+        self.prog.reserve(f"{tree}_Blackboard")
+        return True
+
+    def _site(self, el: Element, sc: Scope, site: Site, branches: dict[str, str],
+              what: str) -> str:
+        """A definition for ``site`` (its body is given when the tree is done)."""
+        site.branches = branches
+        site.name = self.prog.define(f"{sc.prefix}_L{el.span.line}_{what}", "NULL",
+                                     f"{el.where} <{el.tag}> {what.lower()}")
+        return site.name
+
+    def _parse(self, el: Element, attr: str, text: str | None = None) -> Script:
+        code = el.attr(attr) if text is None else text
+        if code is None:
+            raise _err(el, f"<{el.tag}> needs the attribute {attr}")
+        try:
+            return parse_script(code)
+        except ScriptError as e:
+            raise _err(el, f"<{el.tag}> {attr}=\"{code}\": {e}") from None
+
     # ------------------------------------------------------------------ nodes
     def node(self, el: Element, sc: Scope) -> str:
-        """The name of the definition that stands for ``el`` (mapped on the way)."""
-        for attr in POST:
-            if el.has(attr):
-                if attr == "_onHalted":
-                    self.prog.warnings.append(
-                        f"{el.where}: _onHalted is ignored: a killed RS process runs "
-                        "nothing")
+        """The name of the definition that stands for ``el`` (mapped on the way),
+        with its pre- and post-conditions."""
+        name = self._node(el, sc)
+        if any(el.has(a) for a in POST):
+            name = self._post(el, sc, name)
+        if any(el.has(a) for a in PRE):
+            name = self._pre(el, sc, name)
+        return name
+
+    def _pre(self, el: Element, sc: Scope, name: str) -> str:
+        """``_failureIf``, ``_successIf``, ``_skipIf``, ``_while``, checked in that
+        order when the node starts; ``_while`` also at every tick while it runs."""
+        checks = [(a, self._parse(el, a)) for a in PRE if el.has(a)]
+        reads = tuple(dict.fromkeys(sc.entry(k) for _, s in checks for k in s.reads))
+        local = {sc.entry(k): k for _, s in checks for k in s.reads}
+
+        def evaluate(env: dict[str, object]) -> tuple[str, dict[str, object]]:
+            inner = {local[k]: v for k, v in env.items() if k in local and v != UNSET}
+            for attr, script in checks:
+                try:
+                    value = run_script(script, inner)[1]
+                except ScriptError:
+                    return "error", env
+                outcome = condition(value)
+                if outcome == "error":
+                    return "error", env
+                holds = outcome == "true"
+                if attr == "_while" and not holds:
+                    return "skip", env
+                if attr != "_while" and holds:
+                    return {"_failureIf": "fail", "_successIf": "succeed",
+                            "_skipIf": "skip"}[attr], env
+            return "run", env
+
+        body = name
+        if el.has("_while"):
+            watch = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_While")
+            site = self.board.script_site(self._parse(el, "_while"),
+                                          ("true", "false", "error"), el.where, sc.entry,
+                                          condition)
+            check = self._site(el, sc, site, {"true": "NULL"}, "WhileCheck")
+            self.prog.define_as(watch, f"DELAY[1] ; ({check} : {watch})",
+                                f"{el.where} _while at every tick")
+            body = self.prog.define(f"{sc.prefix}_L{el.span.line}_Guarded",
+                                    f"{name} # ({watch} ; {sc.neutral})",
+                                    f"{el.where} halted when _while fails")
+        site = self.board.add(("fail", "succeed", "skip", "run", "error"), reads, (),
+                              evaluate, el.where)
+        return self._site(el, sc, site, {"fail": "ABORT", "succeed": "NULL",
+                                         "skip": sc.neutral, "run": body}, "Pre")
+
+    def _post(self, el: Element, sc: Scope, name: str) -> str:
+        """``_onSuccess`` / ``_onFailure``, then ``_post``, when the node ends."""
+        if el.has("_onHalted"):
+            self.prog.warnings.append(f"{el.where}: _onHalted is ignored: a killed RS "
+                                      "process runs nothing")
+
+        def run(attrs: tuple[str, ...], end: str) -> str:
+            steps = []
+            for a in attrs:
+                if el.has(a):
+                    site = self.board.script_site(self._parse(el, a), ("ok", "error"),
+                                                  el.where, sc.entry)
+                    steps.append(self._site(el, sc, site, {"ok": "NULL", "error": "NULL"},
+                                            a.strip("_").capitalize()))
+            return " ; ".join([*steps, end])
+
+        ok = run(("_onSuccess", "_post"), "NULL")
+        ko = run(("_onFailure", "_post"), "ABORT")
+        if ok == "NULL" and ko == "ABORT":
+            return name
+        return self.prog.define(f"{sc.prefix}_L{el.span.line}_Post",
+                                self.cond(name, f"({ok})", f"({ko})"),
+                                f"{el.where} post-conditions")
+
+    def _node(self, el: Element, sc: Scope) -> str:
         handler = self._handlers.get(el.tag)
         if handler is None:
             if el.tag in self.opts.controls:
@@ -188,11 +335,41 @@ class Mapper:
     # ---------------------------------------------------- control nodes
     def _sequence(self, el: Element, sc: Scope) -> str:
         kids = self._kids(el, sc, "NULL")
-        if el.tag in ("SequenceWithMemory", "SequenceStar") and len(kids) > 1:
-            self.prog.warnings.append(
-                f"{el.where}: <{el.tag}>: the memory of the failed child across re-ticks "
-                "is not modelled; it behaves as <Sequence>")
-        return self._def(el, sc, " : ".join(kids) or "NULL")
+        if el.tag not in ("SequenceWithMemory", "SequenceStar") or len(kids) < 2:
+            return self._def(el, sc, " : ".join(kids) or "NULL")
+        # the index of the failed child survives until the sequence succeeds: a hidden
+        # blackboard entry; started again, the sequence goes on from that child
+        key = f"(index of {sc.prefix}_L{el.span.line})"
+        n = len(kids)
+        self.board.initial[key] = 0
+        line = el.span.line
+        starts = [self.prog.fresh(f"{sc.prefix}_L{line}_From{i + 1}") for i in range(n)]
+        done = self._memory_write(el, sc, key, 0, "Done")
+        for i in range(n):
+            fail = self._memory_write(el, sc, key, i, f"Failed{i + 1}")
+            nxt = starts[i + 1] if i + 1 < n else done
+            self.prog.define_as(starts[i], self.cond(kids[i], nxt, f"{fail} : ABORT"),
+                                f"{el.where} from child {i + 1} on")
+
+        def evaluate(env: dict[str, object]) -> tuple[str, dict[str, object]]:
+            return f"from{env.get(key, 0)}", env
+
+        site = self.board.add(tuple(f"from{i}" for i in range(n)), (key,), (), evaluate,
+                              el.where)
+        self.board.leaf_keys.discard(key)
+        start = self._site(el, sc, site, {f"from{i}": starts[i] for i in range(n)},
+                           "Resume")
+        return self._def(el, sc, start)
+
+    def _memory_write(self, el: Element, sc: Scope, key: str, value: object,
+                      what: str) -> str:
+        """A site that sets the hidden entry ``key`` to ``value``."""
+
+        def evaluate(env: dict[str, object]) -> tuple[str, dict[str, object]]:
+            return "ok", {**env, key: value}
+
+        site = self.board.add(("ok",), (), (key,), evaluate, el.where)
+        return self._site(el, sc, site, {"ok": "NULL"}, what)
 
     def _fallback(self, el: Element, sc: Scope) -> str:
         kids = self._kids(el, sc, "ABORT")
@@ -380,14 +557,22 @@ class Mapper:
                 if c is not None and c == variable:
                     return self._def(el, sc, kids[i])
             return self._def(el, sc, kids[n])
-        chooser = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_Case")
-        self.prog.leaves[chooser] = LeafSchema(
-            chooser, [], "Switch", "abstract", el.span, [f"case: 0..{n}"])
-        branches = " # ".join(f"(BtIf[case == {i}] : {kid})" for i, kid in enumerate(kids))
-        self.prog.warnings.append(
-            f"{el.where}: <{el.tag}> variable=\"{variable}\": the blackboard is not read; "
-            "any case may be taken")
-        return self._def(el, sc, f"{chooser}<case> : ({branches})")
+        key = sc.entry(variable.strip()[1:-1])
+
+        def evaluate(env: dict[str, object]) -> tuple[str, dict[str, object]]:
+            value = env.get(key, UNSET)
+            for i, c in enumerate(cases):
+                if c is not None and value != UNSET and (
+                        str(value) == c or (parse_number(c) is not None
+                                            and not isinstance(value, bool | str)
+                                            and value == parse_number(c))):
+                    return f"case{i}", env
+            return f"case{n}", env
+
+        site = self.board.add(tuple(f"case{i}" for i in range(n + 1)), (key,), (),
+                              evaluate, el.where)
+        return self._def(el, sc, self._site(el, sc, site, {f"case{i}": k for i, k in
+                                                           enumerate(kids)}, "Case"))
 
     # ---------------------------------------------------- decorators
     def _inverter(self, el: Element, sc: Scope) -> str:
@@ -434,10 +619,23 @@ class Mapper:
 
     def _run_once(self, el: Element, sc: Scope) -> str:
         child = self._one_child(el, sc)
-        self.prog.warnings.append(
-            f"{el.where}: <RunOnce>: its memory across re-ticks is not modelled; the "
-            "child runs every time")
-        return self._def(el, sc, child)
+        skip = (el.attr("then_skip", "true") or "true").strip().lower() != "false"
+        key = f"(run once {sc.prefix}_L{el.span.line})"
+        self.board.initial[key] = "never"
+        ok = self._memory_write(el, sc, key, "ok", "RanOk")
+        ko = self._memory_write(el, sc, key, "failed", "RanFailed")
+        first = self.prog.define(f"{sc.prefix}_L{el.span.line}_First",
+                                 self.cond(child, ok, f"{ko} : ABORT"),
+                                 f"{el.where} the one run")
+
+        def evaluate(env: dict[str, object]) -> tuple[str, dict[str, object]]:
+            return str(env.get(key, "never")), env
+
+        site = self.board.add(("never", "ok", "failed"), (key,), (), evaluate, el.where)
+        later = {"ok": sc.neutral if skip else "NULL",
+                 "failed": sc.neutral if skip else "ABORT"}
+        return self._def(el, sc, self._site(el, sc, site, {"never": first, **later},
+                                            "Once"))
 
     def _timeout(self, el: Element, sc: Scope) -> str:
         d = self._units(el, "msec")
@@ -471,9 +669,71 @@ class Mapper:
         if tid in sc.stack:
             raise _err(el, f"<SubTree ID=\"{tid}\"> includes itself "
                        f"({' -> '.join([*sc.stack, tid])})")
-        inner = Scope(f"{sc.prefix}_{rs_name(tid)}", (*sc.stack, tid), sc.neutral)
+        keys: dict[str, str] = {}
+        auto = (el.attr("_autoremap", "false") or "").strip().lower() == "true"
+        prefix = self.prog.fresh(f"{sc.prefix}_{rs_name(tid)}")
+        for k, v in el.attrs:
+            if k in ("ID", "name", "_autoremap") or k.startswith("_"):
+                continue
+            v = v.strip()
+            if v == "{=}":
+                keys[k] = sc.entry(k)
+            elif v.startswith("{") and v.endswith("}"):
+                keys[k] = sc.entry(v[1:-1])
+            else:  # a literal: the subtree's own entry, set to that value
+                keys[k] = f"{prefix}.{k}"
+                self.board.initial[keys[k]] = _value(v)
+        inner = Scope(prefix, (*sc.stack, tid), sc.neutral, keys, sc, auto, prefix)
         body = self.node(root, inner)
         return self._def(el, sc, body, f"SubTree_{tid}")
+
+    # ---------------------------------------------------- blackboard actions
+    def _script(self, el: Element, sc: Scope) -> str:
+        script = self._parse(el, "code")
+        if el.tag == "Script":
+            site = self.board.script_site(script, ("ok", "error"), el.where, sc.entry)
+            return self._site(el, sc, site, {"ok": "NULL"}, "Script")
+        site = self.board.script_site(script, ("true", "false", "error"), el.where,
+                                      sc.entry, condition)
+        return self._site(el, sc, site, {"true": "NULL"}, "ScriptCondition")
+
+    def _set_blackboard(self, el: Element, sc: Scope) -> str:
+        if el.tag == "UnsetBlackboard":
+            key = el.attr("key")
+            if key is None:
+                raise _err(el, "<UnsetBlackboard> needs the attribute key")
+            stmt: tuple[object, ...] = ("set", ":=", key.strip("{}"), ("lit", UNSET))
+        else:
+            out, value = el.attr("output_key"), el.attr("value")
+            if out is None or value is None:
+                raise _err(el, "<SetBlackboard> needs the attributes value and output_key")
+            v = value.strip()
+            src = ("var", v[1:-1]) if v.startswith("{") and v.endswith("}") else \
+                ("lit", _value(value))
+            stmt = ("set", ":=", out.strip("{}"), src)
+        reads = (str(stmt[3][1]),) if stmt[3][0] == "var" else ()  # type: ignore[index]
+        script = Script(el.tag, (stmt,), reads, (str(stmt[2]),))
+        site = self.board.script_site(script, ("ok", "error"), el.where, sc.entry)
+        return self._site(el, sc, site, {"ok": "NULL"}, el.tag)
+
+    def _precondition(self, el: Element, sc: Scope) -> str:
+        child = self._one_child(el, sc)
+        script = self._parse(el, "if")
+        otherwise = (el.attr("else", "FAILURE") or "FAILURE").strip().upper()
+        if otherwise not in ("SUCCESS", "FAILURE", "SKIPPED", "RUNNING"):
+            raise _err(el, f"<Precondition> else=\"{otherwise}\": expected SUCCESS, "
+                       "FAILURE, SKIPPED or RUNNING")
+        site = self.board.script_site(script, ("true", "false", "error"), el.where,
+                                      sc.entry, condition)
+        if otherwise == "RUNNING":  # wait: the condition again at the next tick
+            name = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_Precondition")
+            self.prog.define_as(name, "NULL", f"{el.where} <Precondition>")
+            check = self._site(el, sc, site, {"true": child, "false": f"DELAY[1] ; {name}"},
+                               "If")
+            self.prog.set_body(name, check)
+            return name
+        status = {"SUCCESS": "NULL", "FAILURE": "ABORT", "SKIPPED": sc.neutral}[otherwise]
+        return self._site(el, sc, site, {"true": child, "false": status}, "If")
 
     # ---------------------------------------------------- leaves
     def _leaf(self, el: Element, sc: Scope) -> str:
@@ -505,7 +765,11 @@ class Mapper:
         values: dict[str, str] = {}
         for k, v in el.attrs:
             if k not in META and not k.startswith("_"):
-                values[rs_name(k)] = v
+                values[rs_name(k)] = sc.text(v)
+                if values[rs_name(k)] != v or "{" in v:
+                    ref = values[rs_name(k)].strip()
+                    if ref.startswith("{") and ref.endswith("}"):
+                        self.board.leaf_keys.add(ref[1:-1])
         made = self._def(el, sc, name)
         self._pending.append((len(self.prog.defs) - 1, name, values, defaults))
         return made

@@ -30,6 +30,26 @@ automaton BtIf[c] {
     initial s0
     ok s1
     s0 -> s1 when c : tau
+}
+automaton BtPick[n] <pick: 0..15> {
+    initial s0
+    ok s1
+    s0 -> s1 when n > 0 : pick := 0
+    s0 -> s1 when n > 1 : pick := 1
+    s0 -> s1 when n > 2 : pick := 2
+    s0 -> s1 when n > 3 : pick := 3
+    s0 -> s1 when n > 4 : pick := 4
+    s0 -> s1 when n > 5 : pick := 5
+    s0 -> s1 when n > 6 : pick := 6
+    s0 -> s1 when n > 7 : pick := 7
+    s0 -> s1 when n > 8 : pick := 8
+    s0 -> s1 when n > 9 : pick := 9
+    s0 -> s1 when n > 10 : pick := 10
+    s0 -> s1 when n > 11 : pick := 11
+    s0 -> s1 when n > 12 : pick := 12
+    s0 -> s1 when n > 13 : pick := 13
+    s0 -> s1 when n > 14 : pick := 14
+    s0 -> s1 when n > 15 : pick := 15
 }"""
 
 
@@ -53,7 +73,7 @@ class Program:
         self.defs: list[tuple[str, str, str]] = []  # (head, body, comment)
         self.automata: list[str] = []
         self.leaves: dict[str, LeafSchema] = {}
-        self.used: set[str] = {"BtHang", "BtIf"}
+        self.used: set[str] = {"BtHang", "BtIf", "BtPick"}
         #: generated name -> the XML element it stands for ("t.xml:12:5 <Fallback>")
         self.origin: dict[str, str] = {}
         self.trees: list[str] = []
@@ -92,6 +112,14 @@ class Program:
         self.defs.append((name + head, body, origin))
         if origin:
             self.origin[name] = origin
+
+    def set_body(self, name: str, body: str) -> None:
+        """Give the definition ``name`` its body (decided after the whole tree)."""
+        for i, (head, _, comment) in enumerate(self.defs):
+            if head.split(" <")[0].split("[")[0] == name:
+                self.defs[i] = (head, body, comment)
+                return
+        raise KeyError(name)
 
     def port(self, what: str = "k") -> str:
         """A fresh internal port name (connected inside one construct, never seen)."""

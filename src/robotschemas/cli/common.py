@@ -81,6 +81,12 @@ def load(path: str, *, require_clean: bool = True, quiet: bool = False,
         if not quiet:
             print_diagnostics([e.diagnostic], original, name)
         raise CommandError("", 2) from None
+    if source is not original and not quiet:
+        for line in source.splitlines():
+            if not line.startswith("//"):
+                break
+            if line.startswith("// warning: "):  # a front end's warnings head its text
+                sys.stderr.write(f"rs: warning: {line.removeprefix('// warning: ')}\n")
     try:
         program = parse_program(source, name)
     except RSSyntaxError as e:
