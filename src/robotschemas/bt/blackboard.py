@@ -123,7 +123,9 @@ class Board:
                     for env in self._envs(s, domains):
                         _, after = s.evaluate(env)
                         for w in s.writes:
-                            v = after.get(w, UNSET)
+                            if w not in after:
+                                continue  # the script failed: nothing written
+                            v = after[w]
                             if v not in domains[w]:
                                 domains[w].add(v)
                                 grew = True
@@ -177,8 +179,8 @@ class Board:
             for env in self._envs(s, self.domains):
                 outcome, after = s.evaluate(env)
                 guard = " and ".join(f"{args[k]} == {_literal(env[k])}" for k in s.reads)
-                dst = ", ".join(_literal(after[k]) if k in s.writes else args[k]
-                                for k in keys)
+                dst = ", ".join(_literal(after[k]) if k in s.writes and k in after
+                                else args[k] for k in keys)
                 target = f"bb[{dst}]" if keys else "bb"
                 when = f" when {guard}" if guard else ""
                 lines.append(f"    {src} -> {target}{when} : bb_q{s.index}?x, "

@@ -169,8 +169,9 @@ class Mapper:
             self.prog.set_body(s.name, board.site_term(s))
             if not board.tracked(s):
                 self.prog.warnings.append(
-                    f"{s.where}: the script reads or writes a blackboard entry that leaves "
-                    "or the application set: it is abstract (any outcome may come)")
+                    f"{s.where}: a blackboard entry of this script has values not known "
+                    "here (a leaf or the application sets it, or it takes more than "
+                    "16 values): the script is abstract, any outcome may come")
         if not any(board.tracked(s) for s in board.sites):
             return False
         self.prog.automata.append(board.automaton(f"{tree}_Blackboard"))
