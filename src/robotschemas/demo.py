@@ -5,7 +5,9 @@
    LTS is drawn;
 3. the plans of ``examples/robots`` run on the kernel in virtual time;
 4. the paper's algebraic laws are checked against the semantics (a quick pass), and one
-   claimed equation is shown to fail with a replayed witness, explained in words.
+   claimed equation is shown to fail with a replayed witness, explained in words;
+5. the behaviour trees of ``examples/bt`` (BehaviorTree.CPP XML) are imported,
+   analysed, and run with Python leaves, one run drawn.
 
 Run with ``python -m robotschemas.demo [OUTDIR]`` (default ``out/``).
 """
@@ -188,6 +190,13 @@ def kernel(console: Console, out: str) -> None:
     console.print(f"{len(rows)} plans ran in {time.perf_counter() - began:.1f} s of wall time")
 
 
+def behaviour_trees(console: Console, examples: str, out: str) -> None:
+    from .bt.demo import show
+
+    console.rule("[bold]5. Behaviour trees (BehaviorTree.CPP XML) imported as RS")
+    show(console, os.path.join(examples, "bt"), os.path.join(out, "bt"))
+
+
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     out = args[0] if args else "out"
@@ -198,6 +207,7 @@ def main(argv: list[str] | None = None) -> int:
     analysis(console, examples, out)
     kernel(console, out)
     algebra(console)
+    behaviour_trees(console, examples, out)
     console.rule(f"done in {time.perf_counter() - began:.0f} s; pictures in {out}/")
     return 0
 

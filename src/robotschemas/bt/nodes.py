@@ -510,6 +510,10 @@ class Mapper:
         return self._def(el, sc, self.cond(kids[0], kids[1], other))
 
     def _while_do_else(self, el: Element, sc: Scope) -> str:
+        """The condition at every tick: while it holds the do branch runs, else the
+        else branch; when it changes, the running branch is halted and the other one
+        starts afresh.  The branches report their end on two ports (read at the top,
+        so that the phases follow each other in tail position: finitely many states)."""
         if len(el.children) not in (2, 3):
             raise _err(el, f"<WhileDoElse> must have 2 or 3 children, it has "
                        f"{len(el.children)}")
@@ -517,31 +521,33 @@ class Mapper:
         cond, do = kids[0], kids[1]
         line = el.span.line
         p = self.prog
-        do_phase = p.fresh(f"{sc.prefix}_L{line}_Do")
-        else_phase = p.fresh(f"{sc.prefix}_L{line}_Else") if len(kids) == 3 else "ABORT"
-        # the condition fails at a tick: the do branch is halted
-        lose = p.fresh(f"{sc.prefix}_L{line}_WhileTrue")
-        p.define_as(lose, f"DELAY[1] ; ({cond} : {lose})",
+        ok, ko = p.port("ok"), p.port("ko")
+        holds = p.fresh(f"{sc.prefix}_L{line}_WhileTrue")
+        p.define_as(holds, f"DELAY[1] ; ({cond} : {holds})",
                     f"{el.where} the condition at every tick, until it fails")
+        do_phase = p.define(f"{sc.prefix}_L{line}_Do",
+                            f"{self._report(do, ok, ko)} # ({holds} ; NULL)",
+                            f"{el.where} the do branch, until the condition fails")
         if len(kids) == 3:
             inv = p.define(f"{sc.prefix}_L{line}_Not", self.cond(cond, "ABORT", "NULL"),
                            f"{el.where} the condition, inverted")
-            gain = p.fresh(f"{sc.prefix}_L{line}_WhileFalse")
-            p.define_as(gain, f"DELAY[1] ; ({inv} : {gain})",
+            fails = p.fresh(f"{sc.prefix}_L{line}_WhileFalse")
+            p.define_as(fails, f"DELAY[1] ; ({inv} : {fails})",
                         f"{el.where} the condition at every tick, until it holds")
-        phases = [(do_phase, do, lose, else_phase)]
-        if len(kids) == 3:
-            phases.append((else_phase, kids[2], gain, do_phase))
-        for phase, branch, flip, other in phases:
-            r = p.port("r")
-            race = p.define(f"{sc.prefix}_L{line}_Race",
-                            f"IN[{r}]<z> # ({branch} : OUT[{r}, 0] : {p.hang()}) # "
-                            f"({flip} ; (OUT[{r}, 1] : {p.hang()}))",
-                            f"{el.where} z=0: the branch succeeded, z=1: the condition "
-                            "changed", head=" <z>")
-            p.define_as(phase, f"{race}<z> : (BtIf[z == 0] # (BtIf[z == 1] : {other}))",
-                        f"{el.where} one branch, until the condition changes")
-        return self._def(el, sc, self.cond(cond, do_phase, else_phase))
+            else_phase = p.define(f"{sc.prefix}_L{line}_Else",
+                                  f"{self._report(kids[2], ok, ko)} # ({fails} ; NULL)",
+                                  f"{el.where} the else branch, until the condition holds")
+        else:
+            else_phase = p.define(f"{sc.prefix}_L{line}_Else",
+                                  f"OUT[{ko}, 1] : {p.hang()}",
+                                  f"{el.where} no else branch: failure")
+        loop_do = p.fresh(f"{sc.prefix}_L{line}_FromDo")
+        loop_else = p.fresh(f"{sc.prefix}_L{line}_FromElse")
+        p.define_as(loop_do, f"{do_phase} ; {loop_else}", f"{el.where} do, then else, ...")
+        p.define_as(loop_else, f"{else_phase} ; {loop_do}", f"{el.where} else, then do, ...")
+        start = self.cond(cond, loop_do, loop_else)
+        return self._def(el, sc, f"IN[{ok}]<{ok}_v> # (IN[{ko}]<{ko}_v> : ABORT) # "
+                         f"({start})")
 
     def _switch(self, el: Element, sc: Scope) -> str:
         n = int(el.tag.removeprefix("Switch"))
@@ -726,13 +732,13 @@ class Mapper:
                        "FAILURE, SKIPPED or RUNNING")
         site = self.board.script_site(script, ("true", "false", "error"), el.where,
                                       sc.entry, condition)
-        if otherwise == "RUNNING":  # wait: the condition again at the next tick
-            name = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_Precondition")
-            self.prog.define_as(name, "NULL", f"{el.where} <Precondition>")
-            check = self._site(el, sc, site, {"true": child, "false": f"DELAY[1] ; {name}"},
-                               "If")
-            self.prog.set_body(name, check)
-            return name
+        if otherwise == "RUNNING":  # wait: the condition again at every tick
+            k = self.prog.port()
+            check = self._site(el, sc, site, {"true": "NULL"}, "If")
+            loop = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_Wait")
+            self.prog.define_as(loop, f"({check} : OUT[{k}, 1] : {self.prog.hang()}) ; "
+                                f"DELAY[1] ; {loop}", f"{el.where} until the condition holds")
+            return self._def(el, sc, f"(IN[{k}]<{k}_v> # {loop}) : {child}")
         status = {"SUCCESS": "NULL", "FAILURE": "ABORT", "SKIPPED": sc.neutral}[otherwise]
         return self._site(el, sc, site, {"true": child, "false": status}, "If")
 

@@ -28,20 +28,19 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import RSRuntimeError
 from ..expressions import Value, format_value
-from ..loader import resolve_target
+from ..loader import read_source, resolve_target
 from ..semantics.compile import Compiler
 from ..semantics.core import ENDED, LAZY, TAU, Ctx, Node, State
 from ..semantics.lts import OK, TICK
 from ..semantics.sequential import ZeroTimeLoop
 from ..syntax import ast as A
 from ..syntax.model import Model
-from ..syntax.parser import parse_program
 from ._trace import Trace
 
 __all__ = ["Conformance", "LabelStep", "conforms", "trace_labels"]
@@ -251,10 +250,13 @@ def _status_of(ts: State) -> str:
 
 
 def conforms(program: str | A.Program, name: str | None, trace: Trace, *,
-             term: str | None = None, max_states: int = 200_000) -> Conformance:
+             term: str | None = None, max_states: int = 200_000, file: str | None = None,
+             options: Mapping[str, Any] | None = None) -> Conformance:
     """Whether ``trace`` (recorded by the kernel) is a behaviour of definition ``name``
-    (or of ``term``) of ``program``, in the timed semantics."""
-    prog = parse_program(program) if isinstance(program, str) else program
+    (or of ``term``) of ``program``, in the timed semantics.  Text read from a
+    ``file`` of another notation (a ``.xml`` tree) goes through its front end."""
+    prog = read_source(file or "<input>", program, options).program \
+        if isinstance(program, str) else program
     if name is None and term is None:
         name = trace.header.get("definition")
         if name is None:

@@ -20,9 +20,9 @@ from typing import Any
 
 from ..errors import RSError, RSSyntaxError
 from ..expressions import Value, evaluate, format_value
-from ..loader import resolve_target
+from ..loader import read_source, resolve_target
 from ..syntax import ast as A
-from ..syntax.parser import parse_expr, parse_program
+from ..syntax.parser import parse_expr
 from ..syntax.printer import format_term
 from ._kernel import Kernel
 from ._plan import compile_plan
@@ -121,7 +121,7 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
         inputs: Sequence[str | tuple[str, Value, float]] = (), ran_mean: float = 1.0,
         max_instant_steps: int = 5_000_000, max_events: int | None = None,
         file: str | None = None, source: str | None = None,
-        observer: Any = None) -> RunResult:
+        observer: Any = None, options: Mapping[str, Any] | None = None) -> RunResult:
     """Run definition ``name`` (or the term text ``term``) of ``program``.
 
     ``schemas``: the Python side (a :class:`SchemaSet`, a path to a ``.py`` file, a
@@ -131,13 +131,16 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     run at that time (status ``running`` if it has not ended).  ``seed`` makes the run
     reproducible: it drives RAN, automaton choices and ``ctx.random``.  ``observer``
     (``start(kernel)``/``stop()``) watches the run, e.g. the live terminal view.
+    Text read from a ``file`` of another notation (a ``.xml`` behaviour tree) goes
+    through that notation's front end, with ``options``.
     """
     if (name is None) == (term is None):
         raise RSError("give either a definition name or a term")
     if time_scale <= 0:
         raise RSError("the time scale must be positive")
     text = program if isinstance(program, str) else source
-    prog = parse_program(program, file or "<input>") if isinstance(program, str) else program
+    prog = read_source(file or "<input>", program, options).program \
+        if isinstance(program, str) else program
     model, target = resolve_target(prog, name, term, results=True)
     sset = _schema_set(schemas)
     plan = compile_plan(model, target, sset.schemas)
@@ -197,7 +200,8 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
 
 
 def run_file(path: str | Path, name: str | None = None, **options: Any) -> RunResult:
-    """:func:`run` on the file at ``path`` (``schemas=`` may be a path too)."""
+    """:func:`run` on the file at ``path`` (``schemas=`` may be a path too; a ``.xml``
+    behaviour tree is imported, with the importer's ``options=``)."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
