@@ -118,14 +118,15 @@ def _helper(lib: Library, name: str) -> bool:
 
 
 @cache
-def _nav2() -> str:
-    return resources.files(__package__).joinpath("nav2.rs").read_text(encoding="utf-8")
+def _nav2() -> tuple[tuple[str, Library], ...]:
+    text = resources.files(__package__).joinpath("nav2.rs").read_text(encoding="utf-8")
+    return tuple((n, lib) for n, lib in load_controls("nav2.rs", text).items()
+                 if n in lib.templates)
 
 
 def nav2_controls() -> dict[str, Library]:
-    """Nav2's control and decorator nodes (``bt/nav2.rs``)."""
-    return {n: lib for n, lib in load_controls("nav2.rs", _nav2()).items()
-            if n in lib.templates}
+    """Nav2's control and decorator nodes (``bt/nav2.rs``; parsed once)."""
+    return dict(_nav2())
 
 
 def _rename(t: A.Term, names: dict[str, str]) -> A.Term:
