@@ -270,7 +270,7 @@ def test_located_errors(xml: str, message: str, line: int) -> None:
 def test_bad_options_are_reported() -> None:
     with pytest.raises(RSError, match="bad --leaf-model 'x'"):
         import_tree("t.xml", wrap("<A/>"), {"leaf_model": ["x"]})
-    with pytest.raises(RSError, match="cannot read the models file /nonexistent.xml"):
+    with pytest.raises(RSError, match=r"cannot read the models file /nonexistent\.xml"):
         import_tree("t.xml", wrap("<A/>"), {"models": ["/nonexistent.xml"]})
     with pytest.raises(RSError, match="unknown importer option 'color'"):
         import_tree("t.xml", wrap("<A/>"), {"color": 1})
