@@ -16,6 +16,7 @@ Run with ``python -m bench --only bt`` (options after ``--``: ``--nodes``, ``--r
 from __future__ import annotations
 
 import argparse
+import gc
 import random
 import statistics
 import time
@@ -79,18 +80,23 @@ def measure(xml: str, name: str, options: dict[str, object], repeat: int
     states = transitions = 0
     clock = time.process_time
     for _ in range(repeat):
+        gc.collect()
         t0 = clock()
         rs = import_tree("bench.xml", xml, options)
         t1 = clock()
         prog = parse_text(rs, "bench.rs")
         assert check(prog).ok
         t2 = clock()
-        exp = explore_definition(prog, name)
-        t3 = clock()
         times["import"].append(t1 - t0)
         times["check"].append(t2 - t1)
+    for _ in range(repeat):
+        gc.collect()  # the last exploration's states are garbage: not timed
+        t2 = clock()
+        exp = explore_definition(prog, name)
+        t3 = clock()
         times["explore"].append(t3 - t2)
         states, transitions = exp.lts.num_states, exp.lts.num_transitions
+        del exp
     out = {k: statistics.median(v) for k, v in times.items()}
     out["states"], out["transitions"] = states, transitions
     out["nodes"] = xml.count("<") - xml.count("</") - 3  # elements of the tree itself

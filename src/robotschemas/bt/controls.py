@@ -201,8 +201,6 @@ def _instantiate(mapper: Mapper, lib: Library, name: str, kids: list[str], k: in
         params = lib.defs[name].head.params or ()
         names["Rest"] = inner if not params else \
             f"{inner}[{', '.join(f'{p} = {p}' for p in params)}]"
-    if name in lib.templates and name != root:
-        names.setdefault(name, names.get("Rest", name))
     for n in order:
         d = lib.defs[n]
         body = _rename(d.body, {m: v for m, v in names.items() if "[" not in v})

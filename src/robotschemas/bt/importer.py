@@ -104,7 +104,7 @@ def import_program(path: str, text: str, options: Mapping[str, Any] | None = Non
 def import_tree(path: str, text: str, options: Mapping[str, Any]) -> str:
     """The RS program text of the BehaviorTree.CPP file ``text`` (the front end)."""
     prog = import_program(path, text, options)
-    main = read_document(path, text).main
+    main = prog.main
     header = [f"// imported from {Path(path).name} (BehaviorTree.CPP XML) by rs bt import;",
               "// every tree node is a definition named TREE_LLINE_NODE (docs/bt.md)"]
     if main is not None:

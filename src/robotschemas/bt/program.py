@@ -84,13 +84,15 @@ class Program:
         self.main: str | None = None
         self._ports = 0
         self._hangs = 0
+        self._suffix: dict[str, int] = {}  # base -> the last suffix fresh() gave it
 
     def fresh(self, base: str) -> str:
         """``base``, or ``base_2``, ``base_3``, ... whichever is still free."""
-        name, k = base, 1
+        name, k = base, self._suffix.get(base, 1)
         while name in self.used:
             k += 1
             name = f"{base}_{k}"
+        self._suffix[base] = k
         self.used.add(name)
         return name
 

@@ -50,15 +50,12 @@ def register(sub: Any) -> None:
 def cmd_check(args: argparse.Namespace) -> int:
     source = read_text(args.file)
     name = "<stdin>" if args.file == "-" else args.file
-    original = source
     try:
         source = translate(name, source, importer_options(args))
         program = parse_program(source, name)
-    except RSSyntaxError as e:
+    except RSSyntaxError as e:  # in the file (or its translation), located there
         diags = [e.diagnostic]
         defs: list[str] = []
-        if e.span.file != name or source is original:
-            source = original
     else:
         result = check_program(program)
         diags = result.diagnostics
