@@ -1,6 +1,6 @@
-"""Python leaves for dock.xml, in a small simulated
-world: ``rs run examples/bt/dock.xml GoToDock --models
-examples/bt/dock_models.xml --schemas examples/bt/dock_leaves.py``.
+"""Python leaves for dock.xml, in a small simulated world:
+``rs run examples/bt/dock.xml GoToDock --models examples/bt/dock_models.xml
+--schemas examples/bt/dock_leaves.py --seed 1``.
 
 Each leaf is ``@leaf("NodeID")``: returning is SUCCESS, raising Abort is FAILURE, and
 while it awaits ``ctx.sleep`` it is RUNNING (one tick is one time unit).
@@ -11,20 +11,15 @@ from robotschemas.kernel import Abort, world
 
 
 class World:
-    def __init__(self, rng):
-        self.rng = rng
+    def __init__(self):
         self.blackboard = Blackboard()
-        self.door_open = False
-        self.door_locked = rng.random() < 0.2
-        self.room = "hall"
-        self.holding = None
-        self.grasp_tries = 0
         self.path_ok = True
 
 
 @world
 def make_world(rng):
-    return World(rng)
+    return World()
+
 
 @leaf("ComputePathToDock")
 async def compute_path(ctx, **ports):

@@ -1,5 +1,5 @@
-"""Python leaves for the example trees fetch.xml, in a small simulated
-world: ``rs run examples/bt/fetch.xml Fetch --schemas examples/bt/fetch_leaves.py``.
+"""Python leaves for fetch.xml, in a small simulated world:
+``rs run examples/bt/fetch.xml Fetch --schemas examples/bt/fetch_leaves.py``.
 
 Each leaf is ``@leaf("NodeID")``: returning is SUCCESS, raising Abort is FAILURE, and
 while it awaits ``ctx.sleep`` it is RUNNING (one tick is one time unit).
@@ -18,7 +18,6 @@ class World:
         self.room = "hall"
         self.holding = None
         self.grasp_tries = 0
-        self.path_ok = True
 
 
 @world

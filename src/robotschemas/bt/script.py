@@ -24,6 +24,10 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
+from ..errors import RSRuntimeError
+from ..expressions import evaluate
+from ..syntax.ast import BinOp, Bool, Num, Str
+
 __all__ = ["Script", "ScriptError", "parse_script", "run_script", "truthy"]
 
 Node = tuple[Any, ...]
@@ -220,31 +224,22 @@ def _eval(n: Node, env: dict[str, Any]) -> Any:
 
 
 def _binary(op: str, a: Any, b: Any) -> Any:
+    """``a op b``: ``..`` joins as text; the rest as RS's own evaluator does it (numbers,
+    string ``+`` and comparisons, exact integer division, a boolean is no number)."""
     if op == "..":
         return f"{a}{b}"
-    if op == "==":
-        return a == b and isinstance(a, bool) == isinstance(b, bool)
-    if op == "!=":
-        return not (a == b and isinstance(a, bool) == isinstance(b, bool))
-    if op in ("<", "<=", ">", ">="):
-        if isinstance(a, str) and isinstance(b, str):
-            pass
-        else:
-            a, b = _num(a, op), _num(b, op)
-        return {"<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b}[op]
-    if op == "+" and isinstance(a, str) and isinstance(b, str):
-        return a + b
-    x, y = _num(a, op), _num(b, op)
-    if op == "+":
-        return x + y
-    if op == "-":
-        return x - y
-    if op == "*":
-        return x * y
-    if y == 0:
-        raise ScriptError("division by zero")
-    q = x / y
-    return int(q) if isinstance(x, int) and isinstance(y, int) and x % y == 0 else q
+    try:
+        return evaluate(BinOp(op, _literal(a), _literal(b)), {})
+    except RSRuntimeError as e:
+        raise ScriptError(e.message) from None
+
+
+def _literal(v: Any) -> Num | Str | Bool:
+    if isinstance(v, bool):
+        return Bool(v)
+    if isinstance(v, int | float):
+        return Num(v)
+    return Str(str(v))
 
 
 def run_script(script: Script, env: dict[str, Any]) -> tuple[dict[str, Any], Any]:
