@@ -190,6 +190,10 @@ def test_subtree_with_remapping_autoremap_and_literals() -> None:
     assert 'Mover[target = "{ready}", other = "{mine}"]' in text
     a = analyse(explore_definition(text, "Main"))
     assert (a.can_succeed, a.can_abort) == (True, True)  # the Mover may fail
+    # both uses of Check succeed: ready is 1, and the literal 2 is the entry's value
+    safe = translate("s.xml", xml.replace("<Mover", "<AlwaysSuccess").replace(
+        ' target="{ready}" other="{mine}"', ""), {})
+    assert analyse(explore_definition(safe, "Main")).can_abort is False
     # the subtree alone: 'flag' is never written there, so its script is abstract
     b = analyse(explore_definition(text, "Check"))
     assert (b.can_succeed, b.can_abort) == (True, True)

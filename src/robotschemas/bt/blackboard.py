@@ -108,8 +108,8 @@ class Board:
     # -------------------------------------------------------------- domains
     def infer(self) -> None:
         """Decide which entries are tracked, and their values."""
-        written = {k for s in self.sites for k in s.writes}
-        tracked = written - self.leaf_keys
+        known = {k for s in self.sites for k in s.writes} | set(self.initial)
+        tracked = known - self.leaf_keys
         while True:
             domains = {k: {self.initial.get(k, UNSET)} for k in tracked}
             dropped: set[str] = set()
