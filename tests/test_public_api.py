@@ -6,7 +6,8 @@ import importlib
 
 import pytest
 
-PACKAGES = ["robotschemas", "robotschemas.automata", "robotschemas.equivalence"]
+PACKAGES = ["robotschemas", "robotschemas.automata", "robotschemas.equivalence",
+            "robotschemas.bt"]
 
 
 @pytest.mark.parametrize("name", PACKAGES)
