@@ -18,7 +18,7 @@ Examples
 >>> s2 = b.script_site(parse_script("x == 1"), ("true", "false", "error"), "t.xml:4:5")
 >>> b.infer()
 >>> sorted(b.domains["x"], key=str), b.tracked(s2)
-([1, '(unset)'], True)
+(['(unset)', 1], True)
 """
 
 from __future__ import annotations
