@@ -29,21 +29,20 @@ from __future__ import annotations
 import math
 import time
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from .._limits import deep_recursion
 from ..errors import RSRuntimeError
 from ..expressions import Value, format_value
-from ..loader import resolve_target
+from ..loader import read_source, resolve_target
 from ..semantics.compile import Compiler
 from ..semantics.core import ENDED, LAZY, TAU, Ctx, Node, State
 from ..semantics.lts import OK, TICK
 from ..semantics.sequential import ZeroTimeLoop
 from ..syntax import ast as A
 from ..syntax.model import Model
-from ..syntax.parser import parse_program
 from ._trace import Trace
 
 __all__ = ["Conformance", "LabelStep", "conforms", "trace_labels"]
@@ -271,19 +270,24 @@ def _status_of(ts: State) -> str:
 
 def conforms(program: str | A.Program, name: str | None, trace: Trace, *,
              term: str | None = None, max_states: int = 200_000,
-             max_live: int | None = 1_000, timeout: float | None = None) -> Conformance:
+             max_live: int | None = 1_000, timeout: float | None = None,
+             file: str | None = None, options: Mapping[str, Any] | None = None
+             ) -> Conformance:
     """Whether ``trace`` (recorded by the kernel) is a behaviour of definition ``name``
     (or of ``term``) of ``program``, in the timed semantics.  ``max_states`` bounds the
     states reachable between two labels, ``max_live`` the live instances of one state,
-    ``timeout`` the seconds the check may take; passing a bound is inconclusive."""
+    ``timeout`` the seconds the check may take; passing a bound is inconclusive.  Text
+    read from a ``file`` of another notation (a ``.xml`` tree) goes through its front
+    end."""
+    prog = read_source(file or "<input>", program, options).program \
+        if isinstance(program, str) else program
     with deep_recursion():
-        return _conforms(program, name, trace, term, max_states, max_live, timeout)
+        return _conforms(prog, name, trace, term, max_states, max_live, timeout)
 
 
-def _conforms(program: str | A.Program, name: str | None, trace: Trace, term: str | None,
+def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
               max_states: int, max_live: int | None, timeout: float | None
               ) -> Conformance:
-    prog = parse_program(program) if isinstance(program, str) else program
     if name is None and term is None:
         name = trace.header.get("definition")
         if name is None:
