@@ -258,6 +258,13 @@ class Clock:
             host.run_tick(k, effects)
         self.last_tick = kt
 
+    def advance_to(self, t: float) -> None:
+        """Virtual time: let time pass to ``t`` (nothing is due before it)."""
+        loop = self.loop
+        assert isinstance(loop, VirtualEventLoop)
+        loop.vtime = max(loop.vtime, t)
+        self.process_ticks()
+
     def jump(self, timeout: float) -> None:
         """Virtual time: move to the next timer (or stop at ``until``)."""
         loop = self.loop

@@ -282,7 +282,15 @@ class Kernel(Settling, Recording, Stepping):
             self.done.set_result(None)
 
     def on_idle(self) -> None:
-        """Nothing can run and no timer is set: the run is stuck."""
+        """Nothing can run and no timer is set: the run is stuck, unless it only idles
+        by design (``INF``: waiting on nothing but time) and a stop time is set, to
+        which time then passes."""
+        if self.until is not None and self.clock.virtual and all(
+                w["waits_for"].startswith("nothing") for w in
+                collect_waits(self.root, self.feeders)):
+            self.clock.advance_to(self.until)
+            self._finish_run("running", "until")
+            return
         self._finish_run("stuck")
 
     def on_until(self) -> None:

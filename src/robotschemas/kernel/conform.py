@@ -71,6 +71,8 @@ class Conformance:
     event: dict[str, Any] | None = None
     time: float | None = None
     possible: list[str] = field(default_factory=list)
+    #: the statuses the semantics allows after the whole trace (when it got there)
+    reached: tuple[str, ...] = ()
 
     def to_json(self) -> dict[str, Any]:
         return {"conforms": self.conforms, "message": self.message, "labels": len(self.labels),
@@ -323,15 +325,21 @@ def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
         return Conformance(None, labels, 0, "the states of the semantics "
                            "along this run nest too deeply to explore")
     want = "running" if status in ("running", "stuck") else status
-    reached = {_status_of(ts) for ts, _ in current}
+    # the run's environment reads every output as soon as it is written, so at the end
+    # no output waits to be read
+    nout = len(walker.outs)
+    reached = {_status_of(ts) for ts, slots in current
+               if not nout or all(v is None for v in slots[-nout:])}
     if want not in reached:
         return Conformance(False, labels, len(steps),
                            f"after every label the run was {status}, but the semantics "
                            f"is then {' or '.join(sorted(reached))}", len(steps),
-                           possible=walker.observable(current))
+                           possible=walker.observable(current),
+                           reached=tuple(sorted(reached)))
     return Conformance(True, labels, len(steps),
                        f"the run is a behaviour of the semantics ({len(steps)} labels, "
-                       f"{sum(1 for s in steps if s.label == TICK)} ticks)")
+                       f"{sum(1 for s in steps if s.label == TICK)} ticks)",
+                       reached=tuple(sorted(reached)))
 
 
 def _hint(label: str, walker: _Walker, possible: Sequence[str]) -> str:

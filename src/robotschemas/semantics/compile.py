@@ -67,8 +67,12 @@ def has_refs(n: Lowered, memo: dict[int, bool] | None = None) -> bool:
 class Compiler:
     """Builds the nodes of the terms of one program (its :class:`Model`)."""
 
-    def __init__(self, model: Model) -> None:
+    def __init__(self, model: Model, *, reduce: bool = True) -> None:
         self.model = model
+        #: the analyser's reductions (tail handover, an instance standing for its body, a
+        #: network collapsing to its last part): they keep state spaces small and change
+        #: no behaviour, which a property test checks by building without them
+        self.reduce = reduce
         self.lowering = Lowering(model)
         self.base_env = self.lowering.base_env
         self._bodies: dict[tuple[str, tuple[tuple[str, str], ...]], Node] = {}
@@ -99,7 +103,8 @@ class Compiler:
             return self._instance(n, rename)
         if isinstance(n, Seq):
             return SeqNode(n.op, self.build(n.left, rename), self.build(n.right, rename),
-                           n.env_vars, n.keep, n.needed, has_refs=has_refs(n))
+                           n.env_vars, n.keep, n.needed, has_refs=has_refs(n),
+                           reduce=self.reduce)
         if isinstance(n, Loop):
             return self._loop(n, rename)
         if isinstance(n, Conc):
@@ -142,7 +147,7 @@ class Compiler:
                 return auto
             return InstanceNode(n.schema, n.params, n.args, lambda: auto, (), n.needed,
                                 False, ins, outs, self.base_env, map_results=False,
-                                recursive=n.recursive)
+                                recursive=n.recursive, reduce=self.reduce)
         if n.kind == "basic":
             res = [(r, dom) for (_, r), dom in zip(n.result_map, n.result_domains,
                                                   strict=False) if r in n.needed]
@@ -157,7 +162,8 @@ class Compiler:
             return node
 
         return InstanceNode(n.schema, n.params, n.args, body, n.result_map, n.needed,
-                            n.tracked, ins, outs, self.base_env, recursive=n.recursive)
+                            n.tracked, ins, outs, self.base_env, recursive=n.recursive,
+                            reduce=self.reduce)
 
     def _loop(self, n: Loop, rename: dict[str, str]) -> Node:
         # P :: Q = P : (Q, P :: Q)      P :; Q = P : (Q ; P :; Q)      (32), (34)
@@ -165,10 +171,10 @@ class Compiler:
         left = self.build(n.left, rename)
         q = self.build(n.right, rename)
         node = SeqNode(":", left, None, n.env_vars, n.keep, n.needed, has_refs=refs,
-                       loop=n.op, ports=(q.ins, q.outs))
+                       loop=n.op, ports=(q.ins, q.outs), reduce=self.reduce)
         if n.op == ":;":
             node.close_loop(SeqNode(";", q, node, n.env_vars, frozenset(), n.needed,
-                                    has_refs=refs))
+                                    has_refs=refs, reduce=self.reduce))
         else:
             qi, self_iface = Interface(q.ins, q.outs), Interface(node.ins, node.outs)
             w = wire([qi, self_iface])
@@ -176,7 +182,8 @@ class Compiler:
                                    {p: ("ext", p) for p in (*self_iface.ins,
                                                            *self_iface.outs)}]
             node.close_loop(ConcNode("net", [q, node], maps, [], 0, tuple(w.ext_ins),
-                                     tuple(w.ext_outs), n.needed, has_refs=refs))
+                                     tuple(w.ext_outs), n.needed, has_refs=refs,
+                                     reduce=self.reduce))
         return node
 
     def _concurrent(self, n: Conc, rename: dict[str, str]) -> Node:
@@ -193,7 +200,8 @@ class Compiler:
             fvs = {k: s.fv for k, s in n.scope.shared.items()}
             return ScopeNode(*args, scope_exists=n.scope_exists, scope=n.scope.id,
                              inner=inner, fvs=fvs, base_env=self.base_env)
-        return ConcNode(*args, scope_exists=n.scope_exists, has_refs=has_refs(n))
+        return ConcNode(*args, scope_exists=n.scope_exists, has_refs=has_refs(n),
+                        reduce=self.reduce)
 
 
 def _renamed(names: tuple[str, ...], rename: Mapping[str, str]) -> tuple[str, ...]:

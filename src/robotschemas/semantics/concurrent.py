@@ -116,6 +116,7 @@ class ConcNode(Node):
         needed: frozenset[str],
         scope_exists: bool = False,
         has_refs: bool = False,
+        reduce: bool = True,
     ) -> None:
         self.kind = kind
         self.has_refs = has_refs
@@ -139,7 +140,7 @@ class ConcNode(Node):
         # a component whose ports all reach the parent under the same names can stand
         # for the whole network once the others have ended ok (keeps `::` finite)
         self.collapsible = [
-            kind in ("net", "##") and num_slots == 0
+            reduce and kind in ("net", "##") and num_slots == 0
             and all(not own and ref == p for p, own, ref in pm)
             for pm in self.port_maps
         ]

@@ -68,8 +68,8 @@ class SeqNode(Node):
 
     def __init__(self, op: str, left: Node, right: Node | None, env_vars: tuple[str, ...],
                  keep: frozenset[str], needed: frozenset[str], *, has_refs: bool = False,
-                 loop: str = "", ports: tuple[tuple[str, ...], tuple[str, ...]] | None = None
-                 ) -> None:
+                 loop: str = "", ports: tuple[tuple[str, ...], tuple[str, ...]] | None = None,
+                 reduce: bool = True) -> None:
         self.op = op
         self.left = left
         self.loop = loop  # "::" or ":;" for the ':' of a recurring operator
@@ -81,6 +81,9 @@ class SeqNode(Node):
         self.keep = keep  # names bound by P that the context needs from the whole
         self.needed = needed
         self.has_refs = has_refs
+        #: tail handover: once P has ended and none of its bindings is kept, the state
+        #: is Q's (False keeps the sequence's own state: the reductions property test)
+        self.reduce = reduce
         self.ins = tuple(dict.fromkeys((*left.ins, *ports[0])))
         self.outs = tuple(dict.fromkeys((*left.outs, *ports[1])))
 
@@ -123,7 +126,7 @@ class SeqNode(Node):
         for rs in firsts:
             if is_ended(rs):
                 out.append(ended(rs[1], project(merge_binds(kept, rs[2]), self.needed)))
-            elif kept:
+            elif kept or not self.reduce:
                 out.append((self, 1, rs, kept))
             else:
                 out.append(rs)
@@ -193,7 +196,8 @@ class InstanceNode(Node):
                  body: Callable[[], Node], result_map: tuple[tuple[str, str], ...],
                  needed: frozenset[str], track: bool, ins: tuple[str, ...],
                  outs: tuple[str, ...], base_env: Mapping[str, Value] | None = None,
-                 map_results: bool = True, recursive: bool = False) -> None:
+                 map_results: bool = True, recursive: bool = False, reduce: bool = True
+                 ) -> None:
         self.schema = schema
         self.base_env = dict(base_env or {})
         self.map_results = map_results
@@ -204,7 +208,9 @@ class InstanceNode(Node):
         self.result_map = tuple((d, i) for d, i in result_map if i in needed)
         self.needed = needed
         self.schema_name = schema if track else None
-        self.wrap = (bool(self.result_map) and map_results) or track
+        # the body's state stands for the instance unless the instance has something of
+        # its own to keep (False: always, the reductions property test)
+        self.wrap = (bool(self.result_map) and map_results) or track or not reduce
         self.ins = ins
         self.outs = outs
         self.recursive = recursive  # a definition that can reach itself

@@ -22,17 +22,32 @@ Interface(ins=('a',), outs=('b',))
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from ..errors import Diagnostic
 from . import ast as A
 
-if TYPE_CHECKING:
-    from .model import Model
+__all__ = ["Group", "Interface", "Schemas", "Wiring", "component_index", "term_interface",
+           "wire"]
 
-__all__ = ["Group", "Interface", "Wiring", "component_index", "term_interface", "wire"]
+
+class _Ports(Protocol):
+    @property
+    def ins(self) -> tuple[str, ...]: ...
+
+    @property
+    def outs(self) -> tuple[str, ...]: ...
+
+
+class Schemas(Protocol):
+    """What :func:`term_interface` needs of a program: each schema's declared ports
+    (``syntax.model.Model`` is one; the model is built from interfaces, so this module
+    names what it needs instead of importing it)."""
+
+    @property
+    def schemas(self) -> Mapping[str, _Ports]: ...
 
 PortAt = tuple[int, str]  # (component index, port name of that component)
 
@@ -264,7 +279,7 @@ def is_concurrent(t: A.Term) -> bool:
 
 def term_interface(
     t: A.Term,
-    model: Model,
+    model: Schemas,
     strict: bool = True,
     report: Callable[[Diagnostic], None] | None = None,
 ) -> Interface:
