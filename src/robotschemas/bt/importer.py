@@ -20,15 +20,13 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ..errors import RSError, RSSyntaxError, Span
+from .library import Library, load_controls, nav2_controls
 from .model import NodeModel
 from .nodes import LEAF_MODELS, Mapper, Options
 from .program import Program
-
-if TYPE_CHECKING:
-    from .controls import Library
 from .xmlread import read_document, read_models
 
 __all__ = ["OPTION_NAMES", "import_program", "import_tree", "options_from"]
@@ -56,8 +54,6 @@ def _paths(value: Any) -> list[str]:
 
 def options_from(options: Mapping[str, Any]) -> Options:
     """The importer's :class:`Options` from the loader's mapping of options."""
-    from .controls import load_controls, nav2_controls
-
     unknown = set(options) - set(OPTION_NAMES)
     if unknown:
         raise RSError(f"unknown importer option {sorted(unknown)[0]!r} (known: "

@@ -34,7 +34,7 @@ from .program import LeafSchema, Program
 from .script import Script, ScriptError, parse_script, run_script
 
 if TYPE_CHECKING:
-    from .controls import Library
+    from .library import Library
 
 __all__ = ["BUILTIN", "CONTROL", "DECORATOR", "Mapper", "Options", "Scope"]
 
