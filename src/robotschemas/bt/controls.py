@@ -11,17 +11,14 @@ from __future__ import annotations
 
 import re
 from dataclasses import replace
-from typing import TYPE_CHECKING
 
 from ..errors import RSSyntaxError, Span
 from ..syntax import ast as A
 from ..syntax.printer import format_term
+from .blocks import NodeMapper, Scope, children, define
 from .library import Library
 from .model import Element
 from .names import rs_literal, rs_name
-
-if TYPE_CHECKING:
-    from .nodes import Mapper, Scope
 
 __all__ = ["expand_control"]
 
@@ -45,11 +42,9 @@ def _head(d: A.Definition, name: str) -> str:
     return text
 
 
-def expand_control(mapper: Mapper, el: Element, sc: Scope) -> str:
+def expand_control(mapper: NodeMapper, el: Element, sc: Scope) -> str:
     """Map ``el``, a node defined by a control library, with its children."""
     lib = mapper.opts.controls[el.tag]
-    if not isinstance(lib, Library):  # pragma: no cover - Options holds libraries
-        raise TypeError(lib)
     prog = mapper.prog
     for st in lib.copied:
         if st not in prog.library_statements:
@@ -60,20 +55,20 @@ def expand_control(mapper: Mapper, el: Element, sc: Scope) -> str:
             raise RSSyntaxError(f"<{el.tag}> is a leaf of {lib.path}: it takes no children",
                                 el.span)
         _copy_plain(mapper, lib, el.tag)
-        return mapper._def(el, sc, f"{el.tag}{args}")
+        return define(mapper, el, sc, f"{el.tag}{args}")
     k, rest = lib.arity(el.tag)
     n = len(el.children)
     if (n != k and not rest) or (rest and n < k):
         want = f"{k} or more" if rest else str(k)
         raise RSSyntaxError(f"<{el.tag}> takes {want} children ({lib.path}), it has {n}",
                             el.span)
-    kids = mapper._kids(el, sc)
+    kids = children(mapper, el, sc)
     base = f"{sc.prefix}_L{el.span.line}_{rs_name(el.tag)}"
     top = _instantiate(mapper, lib, el.tag, kids, k, rest, base)
-    return mapper._def(el, sc, f"{top}{args}")
+    return define(mapper, el, sc, f"{top}{args}")
 
 
-def _instantiate(mapper: Mapper, lib: Library, name: str, kids: list[str], k: int,
+def _instantiate(mapper: NodeMapper, lib: Library, name: str, kids: list[str], k: int,
                  rest: bool, base: str) -> str:
     """Copies of ``name`` and its helpers for these children; the copy's name."""
     prog = mapper.prog
@@ -108,7 +103,7 @@ def _instantiate(mapper: Mapper, lib: Library, name: str, kids: list[str], k: in
     return names[root]
 
 
-def _copy_plain(mapper: Mapper, lib: Library, name: str) -> None:
+def _copy_plain(mapper: NodeMapper, lib: Library, name: str) -> None:
     """Copy a placeholder-free definition (and those it uses) once."""
     prog = mapper.prog
     todo = [name]
@@ -123,7 +118,7 @@ def _copy_plain(mapper: Mapper, lib: Library, name: str) -> None:
         todo.extend(lib.uses[n])
 
 
-def _args(mapper: Mapper, lib: Library, el: Element) -> str:
+def _args(mapper: NodeMapper, lib: Library, el: Element) -> str:
     params = lib.defs[el.tag].head.params or ()
     if not params:
         return ""

@@ -21,20 +21,31 @@ assemblage around each tree (``MainTree = [MainTree_L3_Sequence]``).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING
 
-from ..errors import RSSyntaxError
-from .blackboard import UNSET, Board, Site, condition
-from .model import Document, Element, NodeModel
+from .blackboard import UNSET, Board, condition
+from .blocks import (
+    Options,
+    Scope,
+    attr_value,
+    children,
+    define,
+    err,
+    first_success,
+    int_attr,
+    memory_write,
+    one_child,
+    parse_attr,
+    report,
+    site_def,
+    status_branch,
+    units,
+)
+from .controls import expand_control
+from .model import Document, Element
 from .names import parse_number, rs_literal, rs_name
 from .program import LeafSchema, Program
-from .script import Script, ScriptError, parse_script, run_script
-
-if TYPE_CHECKING:
-    from .library import Library
+from .script import Script, ScriptError, run_script
 
 __all__ = ["BUILTIN", "CONTROL", "DECORATOR", "Mapper", "Options", "Scope"]
 
@@ -52,65 +63,6 @@ LEAF_MODELS = ("abstract", "instant", "success", "failure")
 META = ("name", "_description", "_uid", "_fullpath")
 PRE = ("_failureIf", "_successIf", "_skipIf", "_while")
 POST = ("_onSuccess", "_onFailure", "_post", "_onHalted")
-
-
-@dataclass(frozen=True)
-class Options:
-    """What the importer is told (``--models``, ``--controls``, ``--tick-ms``,
-    ``--leaf-model``)."""
-
-    tick_ms: float = 100.0
-    models: dict[str, NodeModel] = field(default_factory=dict)
-    leaf_model: dict[str, str] = field(default_factory=dict)
-    controls: dict[str, Library] = field(default_factory=dict)
-
-
-@dataclass
-class Scope:
-    """Where a node is being mapped: the prefix of generated names, the enclosing
-    subtrees (against recursion), how a skipped child counts for its parent, and how
-    the subtree's blackboard entries map to the tree's (port remapping)."""
-
-    prefix: str
-    stack: tuple[str, ...]
-    neutral: str = "NULL"
-    keys: dict[str, str] = field(default_factory=dict)  # inner entry -> the tree's
-    parent: Scope | None = None
-    auto: bool = True
-    private: str = ""
-
-    def entry(self, key: str) -> str:
-        """The tree-level name of entry ``key`` (``@key``: the root blackboard's)."""
-        if key.startswith("@"):
-            return key[1:]
-        if key in self.keys:
-            return self.keys[key]
-        if self.parent is None:
-            return key
-        if self.auto:
-            return self.parent.entry(key)
-        return f"{self.private}.{key}"
-
-    def text(self, value: str) -> str:
-        """An attribute value with a ``{key}`` reference renamed to the tree's entry."""
-        v = value.strip()
-        if v.startswith("{") and v.endswith("}") and len(v) > 2:
-            return "{" + self.entry(v[1:-1]) + "}"
-        return value
-
-
-def _value(text: str) -> object:
-    """An attribute value as a blackboard value (a number, a boolean, a string)."""
-    n = parse_number(text)
-    if n is not None:
-        return n
-    if text.strip() in ("true", "false"):
-        return text.strip() == "true"
-    return text
-
-
-def _err(el: Element, message: str) -> RSSyntaxError:
-    return RSSyntaxError(message, el.span)
 
 
 class Mapper:
@@ -178,23 +130,6 @@ class Mapper:
         self.prog.reserve(f"{tree}_Blackboard")
         return True
 
-    def _site(self, el: Element, sc: Scope, site: Site, branches: dict[str, str],
-              what: str) -> str:
-        """A definition for ``site`` (its body is given when the tree is done)."""
-        site.branches = branches
-        site.name = self.prog.define(f"{sc.prefix}_L{el.span.line}_{what}", "NULL",
-                                     f"{el.where} <{el.tag}> {what.lower()}")
-        return site.name
-
-    def _parse(self, el: Element, attr: str, text: str | None = None) -> Script:
-        code = el.attr(attr) if text is None else text
-        if code is None:
-            raise _err(el, f"<{el.tag}> needs the attribute {attr}")
-        try:
-            return parse_script(code)
-        except ScriptError as e:
-            raise _err(el, f"<{el.tag}> {attr}=\"{code}\": {e}") from None
-
     # ------------------------------------------------------------------ nodes
     def node(self, el: Element, sc: Scope) -> str:
         """The name of the definition that stands for ``el`` (mapped on the way),
@@ -209,7 +144,7 @@ class Mapper:
     def _pre(self, el: Element, sc: Scope, name: str) -> str:
         """``_failureIf``, ``_successIf``, ``_skipIf``, ``_while``, checked in that
         order when the node starts; ``_while`` also at every tick while it runs."""
-        checks = [(a, self._parse(el, a)) for a in PRE if el.has(a)]
+        checks = [(a, parse_attr(el, a)) for a in PRE if el.has(a)]
         reads = tuple(dict.fromkeys(sc.entry(k) for _, s in checks for k in s.reads))
         local = {sc.entry(k): k for _, s in checks for k in s.reads}
 
@@ -234,10 +169,10 @@ class Mapper:
         body = name
         if el.has("_while"):
             watch = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_While")
-            site = self.board.script_site(self._parse(el, "_while"),
+            site = self.board.script_site(parse_attr(el, "_while"),
                                           ("true", "false", "error"), el.where, sc.entry,
                                           condition)
-            check = self._site(el, sc, site, {"true": "NULL"}, "WhileCheck")
+            check = site_def(self, el, sc, site, {"true": "NULL"}, "WhileCheck")
             self.prog.define_as(watch, f"DELAY[1] ; ({check} : {watch})",
                                 f"{el.where} _while at every tick")
             body = self.prog.define(f"{sc.prefix}_L{el.span.line}_Guarded",
@@ -245,7 +180,7 @@ class Mapper:
                                     f"{el.where} halted when _while fails")
         site = self.board.add(("fail", "succeed", "skip", "run", "error"), reads, (),
                               evaluate, el.where)
-        return self._site(el, sc, site, {"fail": "ABORT", "succeed": "NULL",
+        return site_def(self, el, sc, site, {"fail": "ABORT", "succeed": "NULL",
                                          "skip": sc.neutral, "run": body}, "Pre")
 
     def _post(self, el: Element, sc: Scope, name: str) -> str:
@@ -258,9 +193,9 @@ class Mapper:
             steps = []
             for a in attrs:
                 if el.has(a):
-                    site = self.board.script_site(self._parse(el, a), ("ok", "error"),
+                    site = self.board.script_site(parse_attr(el, a), ("ok", "error"),
                                                   el.where, sc.entry)
-                    steps.append(self._site(el, sc, site, {"ok": "NULL", "error": "NULL"},
+                    steps.append(site_def(self, el, sc, site, {"ok": "NULL", "error": "NULL"},
                                             a.strip("_").capitalize()))
             return " ; ".join([*steps, end])
 
@@ -269,7 +204,7 @@ class Mapper:
         if ok == "NULL" and ko == "ABORT":
             return name
         return self.prog.define(f"{sc.prefix}_L{el.span.line}_Post",
-                                self.cond(name, f"({ok})", f"({ko})"),
+                                status_branch(self.prog, name, f"({ok})", f"({ko})"),
                                 f"{el.where} post-conditions")
 
     def _node(self, el: Element, sc: Scope) -> str:
@@ -278,66 +213,16 @@ class Mapper:
             if el.tag in self.opts.controls:
                 return self._library(el, sc)
             if el.children:
-                raise _err(el, f"unknown control node <{el.tag}> (it has children): "
+                raise err(el, f"unknown control node <{el.tag}> (it has children): "
                            "give it in a control library with --controls FILE.rs")
             return self._leaf(el, sc)
         return handler(el, sc)
 
-    def _def(self, el: Element, sc: Scope, body: str, what: str | None = None,
-             head: str | None = None) -> str:
-        base = f"{sc.prefix}_L{el.span.line}_{rs_name(what or el.tag)}"
-        label = el.attr("name")
-        shown = f"<{el.tag}" + (f' name="{label}"' if label else "") + ">"
-        return self.prog.define(base, body, f"{el.where} {shown}", head)
-
-    def _kids(self, el: Element, sc: Scope, neutral: str = "NULL") -> list[str]:
-        inner = replace(sc, neutral=neutral)
-        return [self.node(c, inner) for c in el.children]
-
-    def _one_child(self, el: Element, sc: Scope) -> str:
-        if len(el.children) != 1:
-            raise _err(el, f"<{el.tag}> must have exactly one child, it has "
-                       f"{len(el.children)}")
-        return self.node(el.children[0], sc)
-
-    def _int(self, el: Element, attr: str, default: int | None = None) -> int:
-        text = el.attr(attr)
-        if text is None:
-            if default is None:
-                raise _err(el, f"<{el.tag}> needs the attribute {attr}")
-            return default
-        value = parse_number(text)
-        if not isinstance(value, int):
-            raise _err(el, f"<{el.tag}> {attr}=\"{text}\": expected a whole number"
-                       + (" (blackboard values are not read here)" if "{" in text else ""))
-        return value
-
-    def _units(self, el: Element, attr: str) -> int:
-        """A time attribute in milliseconds as whole RS time units (ticks), rounded
-        up: ``--tick-ms`` milliseconds per unit."""
-        ms = self._int(el, attr)
-        if ms < 0:
-            raise _err(el, f"<{el.tag}> {attr}=\"{ms}\": must not be negative")
-        return math.ceil(ms / self.opts.tick_ms - 1e-9) if ms > 0 else 0
-
-    # ---------------------------------------------------- building blocks
-    def cond(self, a: str, x: str, y: str) -> str:
-        """A then X, else Y: ``(IN[k]<v> : X) # ((A : OUT[k, 1] : Hang) ; Y)``."""
-        k = self.prog.port()
-        left = f"IN[{k}]<{k}_v>" if x == "NULL" else f"(IN[{k}]<{k}_v> : {x})"
-        return f"{left} # (({a} : OUT[{k}, 1] : {self.prog.hang()}) ; {y})"
-
-    def first_success(self, kids: list[str], last: str = "ABORT") -> str:
-        """Each kid in turn until one succeeds (ok); ``last`` when all have failed."""
-        k = self.prog.port()
-        tries = [f"({c} : OUT[{k}, 1] : {self.prog.hang()})" for c in kids]
-        return f"IN[{k}]<{k}_v> # ({' ; '.join([*tries, last])})"
-
     # ---------------------------------------------------- control nodes
     def _sequence(self, el: Element, sc: Scope) -> str:
-        kids = self._kids(el, sc, "NULL")
+        kids = children(self, el, sc, "NULL")
         if el.tag not in ("SequenceWithMemory", "SequenceStar") or len(kids) < 2:
-            return self._def(el, sc, " : ".join(kids) or "NULL")
+            return define(self, el, sc, " : ".join(kids) or "NULL")
         # the index of the failed child survives until the sequence succeeds: a hidden
         # blackboard entry; started again, the sequence goes on from that child
         key = f"(index of {sc.prefix}_L{el.span.line})"
@@ -345,11 +230,12 @@ class Mapper:
         self.board.initial[key] = 0
         line = el.span.line
         starts = [self.prog.fresh(f"{sc.prefix}_L{line}_From{i + 1}") for i in range(n)]
-        done = self._memory_write(el, sc, key, 0, "Done")
+        done = memory_write(self, el, sc, key, 0, "Done")
         for i in range(n):
-            fail = self._memory_write(el, sc, key, i, f"Failed{i + 1}")
+            fail = memory_write(self, el, sc, key, i, f"Failed{i + 1}")
             nxt = starts[i + 1] if i + 1 < n else done
-            self.prog.define_as(starts[i], self.cond(kids[i], nxt, f"{fail} : ABORT"),
+            self.prog.define_as(starts[i],
+                                status_branch(self.prog, kids[i], nxt, f"{fail} : ABORT"),
                                 f"{el.where} from child {i + 1} on")
 
         def evaluate(env: dict[str, object]) -> tuple[str, dict[str, object]]:
@@ -358,41 +244,31 @@ class Mapper:
         site = self.board.add(tuple(f"from{i}" for i in range(n)), (key,), (), evaluate,
                               el.where)
         self.board.leaf_keys.discard(key)
-        start = self._site(el, sc, site, {f"from{i}": starts[i] for i in range(n)},
+        start = site_def(self, el, sc, site, {f"from{i}": starts[i] for i in range(n)},
                            "Resume")
-        return self._def(el, sc, start)
-
-    def _memory_write(self, el: Element, sc: Scope, key: str, value: object,
-                      what: str) -> str:
-        """A site that sets the hidden entry ``key`` to ``value``."""
-
-        def evaluate(env: dict[str, object]) -> tuple[str, dict[str, object]]:
-            return "ok", {**env, key: value}
-
-        site = self.board.add(("ok",), (), (key,), evaluate, el.where)
-        return self._site(el, sc, site, {"ok": "NULL"}, what)
+        return define(self, el, sc, start)
 
     def _fallback(self, el: Element, sc: Scope) -> str:
-        kids = self._kids(el, sc, "ABORT")
-        body = self.first_success(kids) if kids else "ABORT"
-        return self._def(el, sc, body)
+        kids = children(self, el, sc, "ABORT")
+        body = first_success(self.prog, kids) if kids else "ABORT"
+        return define(self, el, sc, body)
 
     def _reactive_sequence(self, el: Element, sc: Scope) -> str:
-        kids = self._kids(el, sc, "NULL")
+        kids = children(self, el, sc, "NULL")
         if not kids:
-            return self._def(el, sc, "NULL")
+            return define(self, el, sc, "NULL")
         parts = [kids[0]]
         for j in range(1, len(kids)):
             loop = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_Recheck")
             self.prog.define_as(loop, f"DELAY[1] ; ({' : '.join([*kids[:j], loop])})",
                                 f"{el.where} re-check of children 1..{j} every tick")
             parts.append(f"({kids[j]} # {loop})")
-        return self._def(el, sc, " : ".join(parts))
+        return define(self, el, sc, " : ".join(parts))
 
     def _reactive_fallback(self, el: Element, sc: Scope) -> str:
-        kids = self._kids(el, sc, "ABORT")
+        kids = children(self, el, sc, "ABORT")
         if not kids:
-            return self._def(el, sc, "ABORT")
+            return define(self, el, sc, "ABORT")
         racing = [kids[0]]
         for j in range(1, len(kids)):
             loop = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_Recheck")
@@ -404,29 +280,29 @@ class Mapper:
                                      f"IN[{k}]<{k}_v> # {loop}",
                                      f"{el.where} ends ok when a child 1..{j} succeeds")
             racing.append(f"({kids[j]} # {watch})")
-        return self._def(el, sc, self.first_success(racing))
+        return define(self, el, sc, first_success(self.prog, racing))
 
     def _threshold(self, el: Element, attr: str, default: int, n: int) -> int:
-        t = self._int(el, attr, default)
+        t = int_attr(el, attr, default)
         return max(n + t + 1, 0) if t < 0 else t
 
     def _parallel(self, el: Element, sc: Scope) -> str:
-        kids = self._kids(el, sc, "NULL")
+        kids = children(self, el, sc, "NULL")
         n = len(kids)
         s = self._threshold(el, "success_count", -1, n)
         f = self._threshold(el, "failure_count", 1, n)
         if n < s:
-            raise _err(el, f"<Parallel> success_count {s} is more than its {n} children: "
+            raise err(el, f"<Parallel> success_count {s} is more than its {n} children: "
                        "it can never succeed (BehaviorTree.CPP refuses it)")
         if n < f:
-            raise _err(el, f"<Parallel> failure_count {f} is more than its {n} children: "
+            raise err(el, f"<Parallel> failure_count {f} is more than its {n} children: "
                        "it can never fail (BehaviorTree.CPP refuses it)")
         if s == 0:
-            return self._def(el, sc, "NULL")
+            return define(self, el, sc, "NULL")
         if f == 0:
-            return self._def(el, sc, "ABORT")
+            return define(self, el, sc, "ABORT")
         if f == 1 and s == 1:
-            return self._def(el, sc, " # ".join(kids))
+            return define(self, el, sc, " # ".join(kids))
         if f == 1:
             ports = [self.prog.port("d") for _ in kids]
             wrapped = [f"({c} : OUT[{p}, 1] : {self.prog.hang()})"
@@ -435,17 +311,12 @@ class Mapper:
                 count = "(" + ", ".join(f"IN[{p}]<{p}_v>" for p in ports) + ")"
             else:
                 count = self._counter(el, sc, ports, [], s, 1, n)
-            return self._def(el, sc, " # ".join([*wrapped, count]))
+            return define(self, el, sc, " # ".join([*wrapped, count]))
         oks = [self.prog.port("s") for _ in kids]
         kos = [self.prog.port("f") for _ in kids]
-        wrapped = [self._report(c, o, x) for c, o, x in zip(kids, oks, kos, strict=True)]
+        wrapped = [report(self.prog, c, o, x) for c, o, x in zip(kids, oks, kos, strict=True)]
         count = self._counter(el, sc, oks, kos, s, f, n)
-        return self._def(el, sc, " # ".join([*wrapped, count]))
-
-    def _report(self, child: str, ok: str, ko: str) -> str:
-        """``child``, then a report on port ``ok`` or ``ko``; it never ends."""
-        return (f"(({child} : OUT[{ok}, 1] : {self.prog.hang()}) ; "
-                f"(OUT[{ko}, 1] : {self.prog.hang()}))")
+        return define(self, el, sc, " # ".join([*wrapped, count]))
 
     def _counter(self, el: Element, sc: Scope, oks: list[str], kos: list[str], s: int,
                  f: int, n: int, wait_all: bool = False) -> str:
@@ -481,33 +352,33 @@ class Mapper:
         return name
 
     def _parallel_all(self, el: Element, sc: Scope) -> str:
-        kids = self._kids(el, sc, "NULL")
+        kids = children(self, el, sc, "NULL")
         n = len(kids)
         f = self._threshold(el, "max_failures", 1, n)
         if n < f:
-            raise _err(el, f"<ParallelAll> max_failures {f} is more than its {n} "
+            raise err(el, f"<ParallelAll> max_failures {f} is more than its {n} "
                        "children: it can never fail (BehaviorTree.CPP refuses it)")
         if not kids:
-            return self._def(el, sc, "NULL" if f > 0 else "ABORT")
+            return define(self, el, sc, "NULL" if f > 0 else "ABORT")
         if f == 1:
-            return self._def(el, sc, f"({', '.join(kids)})" if n > 1 else kids[0])
+            return define(self, el, sc, f"({', '.join(kids)})" if n > 1 else kids[0])
         done = "(" + ", ".join(f"({c} ; NULL)" for c in kids) + ")" if n > 1 \
             else f"({kids[0]} ; NULL)"
         if f <= 0:
-            return self._def(el, sc, f"{done} ; ABORT")
+            return define(self, el, sc, f"{done} ; ABORT")
         oks = [self.prog.port("s") for _ in kids]
         kos = [self.prog.port("f") for _ in kids]
-        wrapped = [self._report(c, o, x) for c, o, x in zip(kids, oks, kos, strict=True)]
+        wrapped = [report(self.prog, c, o, x) for c, o, x in zip(kids, oks, kos, strict=True)]
         count = self._counter(el, sc, oks, kos, 0, f, n, wait_all=True)
-        return self._def(el, sc, " # ".join([*wrapped, count]))
+        return define(self, el, sc, " # ".join([*wrapped, count]))
 
     def _if_then_else(self, el: Element, sc: Scope) -> str:
         if len(el.children) not in (2, 3):
-            raise _err(el, f"<IfThenElse> must have 2 or 3 children, it has "
+            raise err(el, f"<IfThenElse> must have 2 or 3 children, it has "
                        f"{len(el.children)}")
-        kids = self._kids(el, sc, sc.neutral)
+        kids = children(self, el, sc, sc.neutral)
         other = kids[2] if len(kids) == 3 else "ABORT"
-        return self._def(el, sc, self.cond(kids[0], kids[1], other))
+        return define(self, el, sc, status_branch(self.prog, kids[0], kids[1], other))
 
     def _while_do_else(self, el: Element, sc: Scope) -> str:
         """The condition at every tick: while it holds the do branch runs, else the
@@ -515,9 +386,9 @@ class Mapper:
         starts afresh.  The branches report their end on two ports (read at the top,
         so that the phases follow each other in tail position: finitely many states)."""
         if len(el.children) not in (2, 3):
-            raise _err(el, f"<WhileDoElse> must have 2 or 3 children, it has "
+            raise err(el, f"<WhileDoElse> must have 2 or 3 children, it has "
                        f"{len(el.children)}")
-        kids = self._kids(el, sc, sc.neutral)
+        kids = children(self, el, sc, sc.neutral)
         cond, do = kids[0], kids[1]
         line = el.span.line
         p = self.prog
@@ -526,16 +397,16 @@ class Mapper:
         p.define_as(holds, f"DELAY[1] ; ({cond} : {holds})",
                     f"{el.where} the condition at every tick, until it fails")
         do_phase = p.define(f"{sc.prefix}_L{line}_Do",
-                            f"{self._report(do, ok, ko)} # ({holds} ; NULL)",
+                            f"{report(self.prog, do, ok, ko)} # ({holds} ; NULL)",
                             f"{el.where} the do branch, until the condition fails")
         if len(kids) == 3:
-            inv = p.define(f"{sc.prefix}_L{line}_Not", self.cond(cond, "ABORT", "NULL"),
+            inv = p.define(f"{sc.prefix}_L{line}_Not", status_branch(p, cond, "ABORT", "NULL"),
                            f"{el.where} the condition, inverted")
             fails = p.fresh(f"{sc.prefix}_L{line}_WhileFalse")
             p.define_as(fails, f"DELAY[1] ; ({inv} : {fails})",
                         f"{el.where} the condition at every tick, until it holds")
             else_phase = p.define(f"{sc.prefix}_L{line}_Else",
-                                  f"{self._report(kids[2], ok, ko)} # ({fails} ; NULL)",
+                                  f"{report(self.prog, kids[2], ok, ko)} # ({fails} ; NULL)",
                                   f"{el.where} the else branch, until the condition holds")
         else:
             else_phase = p.define(f"{sc.prefix}_L{line}_Else",
@@ -545,25 +416,25 @@ class Mapper:
         loop_else = p.fresh(f"{sc.prefix}_L{line}_FromElse")
         p.define_as(loop_do, f"{do_phase} ; {loop_else}", f"{el.where} do, then else, ...")
         p.define_as(loop_else, f"{else_phase} ; {loop_do}", f"{el.where} else, then do, ...")
-        start = self.cond(cond, loop_do, loop_else)
-        return self._def(el, sc, f"IN[{ok}]<{ok}_v> # (IN[{ko}]<{ko}_v> : ABORT) # "
+        start = status_branch(self.prog, cond, loop_do, loop_else)
+        return define(self, el, sc, f"IN[{ok}]<{ok}_v> # (IN[{ko}]<{ko}_v> : ABORT) # "
                          f"({start})")
 
     def _switch(self, el: Element, sc: Scope) -> str:
         n = int(el.tag.removeprefix("Switch"))
         if len(el.children) != n + 1:
-            raise _err(el, f"<{el.tag}> must have {n + 1} children ({n} cases and the "
+            raise err(el, f"<{el.tag}> must have {n + 1} children ({n} cases and the "
                        f"default), it has {len(el.children)}")
-        kids = self._kids(el, sc, sc.neutral)
+        kids = children(self, el, sc, sc.neutral)
         variable = el.attr("variable")
         if variable is None:
-            raise _err(el, f"<{el.tag}> needs the attribute variable")
+            raise err(el, f"<{el.tag}> needs the attribute variable")
         cases = [el.attr(f"case_{i}") for i in range(1, n + 1)]
         if "{" not in variable:
             for i, c in enumerate(cases):
                 if c is not None and c == variable:
-                    return self._def(el, sc, kids[i])
-            return self._def(el, sc, kids[n])
+                    return define(self, el, sc, kids[i])
+            return define(self, el, sc, kids[n])
         key = sc.entry(variable.strip()[1:-1])
 
         def evaluate(env: dict[str, object]) -> tuple[str, dict[str, object]]:
@@ -578,61 +449,61 @@ class Mapper:
 
         site = self.board.add(tuple(f"case{i}" for i in range(n + 1)), (key,), (),
                               evaluate, el.where)
-        return self._def(el, sc, self._site(el, sc, site, {f"case{i}": k for i, k in
+        return define(self, el, sc, site_def(self, el, sc, site, {f"case{i}": k for i, k in
                                                            enumerate(kids)}, "Case"))
 
     # ---------------------------------------------------- decorators
     def _inverter(self, el: Element, sc: Scope) -> str:
-        child = self._one_child(el, sc)
-        return self._def(el, sc, self.cond(child, "ABORT", "NULL"))
+        child = one_child(self, el, sc)
+        return define(self, el, sc, status_branch(self.prog, child, "ABORT", "NULL"))
 
     def _force(self, el: Element, sc: Scope) -> str:
-        child = self._one_child(el, sc)
+        child = one_child(self, el, sc)
         end = "NULL" if el.tag == "ForceSuccess" else "ABORT"
-        return self._def(el, sc, f"{child} ; {end}")
+        return define(self, el, sc, f"{child} ; {end}")
 
     def _repeat(self, el: Element, sc: Scope) -> str:
-        n = self._int(el, "num_cycles")
-        child = self._one_child(el, sc)
+        n = int_attr(el, "num_cycles")
+        child = one_child(self, el, sc)
         if n == -1:
             name = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_Repeat")
             self.prog.define_as(name, f"{child} : {name}", f"{el.where} <Repeat>")
             return name
         if n < -1:
-            raise _err(el, f"<Repeat> num_cycles=\"{n}\": expected -1 (forever) or a "
+            raise err(el, f"<Repeat> num_cycles=\"{n}\": expected -1 (forever) or a "
                        "count >= 0")
-        return self._def(el, sc, " : ".join([child] * n) or "NULL")
+        return define(self, el, sc, " : ".join([child] * n) or "NULL")
 
     def _retry(self, el: Element, sc: Scope) -> str:
-        n = self._int(el, "num_attempts")
-        child = self._one_child(el, sc)
+        n = int_attr(el, "num_attempts")
+        child = one_child(self, el, sc)
         if n == -1:
             k = self.prog.port()
             loop = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_Attempt")
             self.prog.define_as(loop, f"({child} : OUT[{k}, 1] : {self.prog.hang()}) ; "
                                 f"{loop}", f"{el.where} one more attempt")
-            return self._def(el, sc, f"IN[{k}]<{k}_v> # {loop}")
+            return define(self, el, sc, f"IN[{k}]<{k}_v> # {loop}")
         if n < -1:
-            raise _err(el, f"<{el.tag}> num_attempts=\"{n}\": expected -1 (forever) or a "
+            raise err(el, f"<{el.tag}> num_attempts=\"{n}\": expected -1 (forever) or a "
                        "count >= 0")
-        return self._def(el, sc, self.first_success([child] * n) if n else "ABORT")
+        return define(self, el, sc, first_success(self.prog, [child] * n) if n else "ABORT")
 
     def _keep_running(self, el: Element, sc: Scope) -> str:
-        child = self._one_child(el, sc)
+        child = one_child(self, el, sc)
         name = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_KeepRunning")
         self.prog.define_as(name, f"{child} : (DELAY[1] ; {name})",
                             f"{el.where} <KeepRunningUntilFailure>")
         return name
 
     def _run_once(self, el: Element, sc: Scope) -> str:
-        child = self._one_child(el, sc)
+        child = one_child(self, el, sc)
         skip = (el.attr("then_skip", "true") or "true").strip().lower() != "false"
         key = f"(run once {sc.prefix}_L{el.span.line})"
         self.board.initial[key] = "never"
-        ok = self._memory_write(el, sc, key, "ok", "RanOk")
-        ko = self._memory_write(el, sc, key, "failed", "RanFailed")
+        ok = memory_write(self, el, sc, key, "ok", "RanOk")
+        ko = memory_write(self, el, sc, key, "failed", "RanFailed")
         first = self.prog.define(f"{sc.prefix}_L{el.span.line}_First",
-                                 self.cond(child, ok, f"{ko} : ABORT"),
+                                 status_branch(self.prog, child, ok, f"{ko} : ABORT"),
                                  f"{el.where} the one run")
 
         def evaluate(env: dict[str, object]) -> tuple[str, dict[str, object]]:
@@ -641,40 +512,40 @@ class Mapper:
         site = self.board.add(("never", "ok", "failed"), (key,), (), evaluate, el.where)
         later = {"ok": sc.neutral if skip else "NULL",
                  "failed": sc.neutral if skip else "ABORT"}
-        return self._def(el, sc, self._site(el, sc, site, {"never": first, **later},
+        return define(self, el, sc, site_def(self, el, sc, site, {"never": first, **later},
                                             "Once"))
 
     def _timeout(self, el: Element, sc: Scope) -> str:
-        d = self._units(el, "msec")
-        child = self._one_child(el, sc)
-        return self._def(el, sc, f"{child} # (DELAY[{d}] : ABORT)" if d else child)
+        d = units(self, el, "msec")
+        child = one_child(self, el, sc)
+        return define(self, el, sc, f"{child} # (DELAY[{d}] : ABORT)" if d else child)
 
     def _delay(self, el: Element, sc: Scope) -> str:
-        d = self._units(el, "delay_msec")
-        child = self._one_child(el, sc)
-        return self._def(el, sc, f"DELAY[{d}] ; {child}" if d else child)
+        d = units(self, el, "delay_msec")
+        child = one_child(self, el, sc)
+        return define(self, el, sc, f"DELAY[{d}] ; {child}" if d else child)
 
     # ---------------------------------------------------- actions
     def _sleep(self, el: Element, sc: Scope) -> str:
-        d = self._units(el, "msec")
-        return self._def(el, sc, f"DELAY[{d}]" if d else "NULL")
+        d = units(self, el, "msec")
+        return define(self, el, sc, f"DELAY[{d}]" if d else "NULL")
 
     def _always(self, el: Element, sc: Scope) -> str:
         if el.children:
-            raise _err(el, f"<{el.tag}> takes no children")
-        return self._def(el, sc, "NULL" if el.tag == "AlwaysSuccess" else "ABORT")
+            raise err(el, f"<{el.tag}> takes no children")
+        return define(self, el, sc, "NULL" if el.tag == "AlwaysSuccess" else "ABORT")
 
     def _subtree(self, el: Element, sc: Scope) -> str:
         tid = el.attr("ID")
         if tid is None:
-            raise _err(el, f"<{el.tag}> needs the attribute ID")
+            raise err(el, f"<{el.tag}> needs the attribute ID")
         root = self.doc.trees.get(tid)
         if root is None:
             known = ", ".join(self.doc.trees) or "none"
-            raise _err(el, f"<SubTree ID=\"{tid}\">: no <BehaviorTree> has that ID "
+            raise err(el, f"<SubTree ID=\"{tid}\">: no <BehaviorTree> has that ID "
                        f"(trees: {known})")
         if tid in sc.stack:
-            raise _err(el, f"<SubTree ID=\"{tid}\"> includes itself "
+            raise err(el, f"<SubTree ID=\"{tid}\"> includes itself "
                        f"({' -> '.join([*sc.stack, tid])})")
         keys: dict[str, str] = {}
         auto = (el.attr("_autoremap", "false") or "").strip().lower() == "true"
@@ -689,58 +560,58 @@ class Mapper:
                 keys[k] = sc.entry(v[1:-1])
             else:  # a literal: the subtree's own entry, set to that value
                 keys[k] = f"{prefix}.{k}"
-                self.board.initial[keys[k]] = _value(v)
+                self.board.initial[keys[k]] = attr_value(v)
         inner = Scope(prefix, (*sc.stack, tid), sc.neutral, keys, sc, auto, prefix)
         body = self.node(root, inner)
-        return self._def(el, sc, body, f"SubTree_{tid}")
+        return define(self, el, sc, body, f"SubTree_{tid}")
 
     # ---------------------------------------------------- blackboard actions
     def _script(self, el: Element, sc: Scope) -> str:
-        script = self._parse(el, "code")
+        script = parse_attr(el, "code")
         if el.tag == "Script":
             site = self.board.script_site(script, ("ok", "error"), el.where, sc.entry)
-            return self._site(el, sc, site, {"ok": "NULL"}, "Script")
+            return site_def(self, el, sc, site, {"ok": "NULL"}, "Script")
         site = self.board.script_site(script, ("true", "false", "error"), el.where,
                                       sc.entry, condition)
-        return self._site(el, sc, site, {"true": "NULL"}, "ScriptCondition")
+        return site_def(self, el, sc, site, {"true": "NULL"}, "ScriptCondition")
 
     def _set_blackboard(self, el: Element, sc: Scope) -> str:
         if el.tag == "UnsetBlackboard":
             key = el.attr("key")
             if key is None:
-                raise _err(el, "<UnsetBlackboard> needs the attribute key")
+                raise err(el, "<UnsetBlackboard> needs the attribute key")
             stmt: tuple[object, ...] = ("set", ":=", key.strip("{}"), ("lit", UNSET))
         else:
             out, value = el.attr("output_key"), el.attr("value")
             if out is None or value is None:
-                raise _err(el, "<SetBlackboard> needs the attributes value and output_key")
+                raise err(el, "<SetBlackboard> needs the attributes value and output_key")
             v = value.strip()
             src = ("var", v[1:-1]) if v.startswith("{") and v.endswith("}") else \
-                ("lit", _value(value))
+                ("lit", attr_value(value))
             stmt = ("set", ":=", out.strip("{}"), src)
         reads = (str(stmt[3][1]),) if stmt[3][0] == "var" else ()  # type: ignore[index]
         script = Script(el.tag, (stmt,), reads, (str(stmt[2]),))
         site = self.board.script_site(script, ("ok", "error"), el.where, sc.entry)
-        return self._site(el, sc, site, {"ok": "NULL"}, el.tag)
+        return site_def(self, el, sc, site, {"ok": "NULL"}, el.tag)
 
     def _precondition(self, el: Element, sc: Scope) -> str:
-        child = self._one_child(el, sc)
-        script = self._parse(el, "if")
+        child = one_child(self, el, sc)
+        script = parse_attr(el, "if")
         otherwise = (el.attr("else", "FAILURE") or "FAILURE").strip().upper()
         if otherwise not in ("SUCCESS", "FAILURE", "SKIPPED", "RUNNING"):
-            raise _err(el, f"<Precondition> else=\"{otherwise}\": expected SUCCESS, "
+            raise err(el, f"<Precondition> else=\"{otherwise}\": expected SUCCESS, "
                        "FAILURE, SKIPPED or RUNNING")
         site = self.board.script_site(script, ("true", "false", "error"), el.where,
                                       sc.entry, condition)
         if otherwise == "RUNNING":  # wait: the condition again at every tick
             k = self.prog.port()
-            check = self._site(el, sc, site, {"true": "NULL"}, "If")
+            check = site_def(self, el, sc, site, {"true": "NULL"}, "If")
             loop = self.prog.fresh(f"{sc.prefix}_L{el.span.line}_Wait")
             self.prog.define_as(loop, f"({check} : OUT[{k}, 1] : {self.prog.hang()}) ; "
                                 f"DELAY[1] ; {loop}", f"{el.where} until the condition holds")
-            return self._def(el, sc, f"(IN[{k}]<{k}_v> # {loop}) : {child}")
+            return define(self, el, sc, f"(IN[{k}]<{k}_v> # {loop}) : {child}")
         status = {"SUCCESS": "NULL", "FAILURE": "ABORT", "SKIPPED": sc.neutral}[otherwise]
-        return self._site(el, sc, site, {"true": child, "false": status}, "If")
+        return site_def(self, el, sc, site, {"true": child, "false": status}, "If")
 
     # ---------------------------------------------------- leaves
     def _leaf(self, el: Element, sc: Scope) -> str:
@@ -748,14 +619,14 @@ class Mapper:
         category = (model.category if model else "") or el.category
         name = rs_name(el.tag)
         if name in self.doc.trees or name in (rs_name(t) for t in self.doc.trees):
-            raise _err(el, f"<{el.tag}> has the name of a tree: a subtree is written "
+            raise err(el, f"<{el.tag}> has the name of a tree: a subtree is written "
                        f"<SubTree ID=\"{el.tag}\"/>")
         ports = [p.name for p in model.ports] if model else []
         given = [k for k, _ in el.attrs if k not in META and not k.startswith("_")]
         if model is not None:
             unknown = [k for k in given if k not in ports]
             if unknown:
-                raise _err(el, f"<{el.tag}> has no port '{unknown[0]}' in its model "
+                raise err(el, f"<{el.tag}> has no port '{unknown[0]}' in its model "
                            f"(ports: {', '.join(ports) or 'none'})")
         leaf = self.prog.leaves.get(name)
         if leaf is None:
@@ -766,7 +637,7 @@ class Mapper:
         for k in given:
             if rs_name(k) not in leaf.params:
                 if model is not None:
-                    raise _err(el, f"<{el.tag}>: port '{k}' unknown")
+                    raise err(el, f"<{el.tag}>: port '{k}' unknown")
                 leaf.params.append(rs_name(k))
         defaults = {p.name: p.default for p in model.ports} if model else {}
         values: dict[str, str] = {}
@@ -777,7 +648,7 @@ class Mapper:
                     ref = values[rs_name(k)].strip()
                     if ref.startswith("{") and ref.endswith("}"):
                         self.board.leaf_keys.add(ref[1:-1])
-        made = self._def(el, sc, name)
+        made = define(self, el, sc, name)
         self._pending.append((len(self.prog.defs) - 1, name, values, defaults))
         return made
 
@@ -805,6 +676,4 @@ class Mapper:
         return how
 
     def _library(self, el: Element, sc: Scope) -> str:
-        from .controls import expand_control
-
         return expand_control(self, el, sc)
