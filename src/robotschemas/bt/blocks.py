@@ -29,6 +29,7 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Protocol
 
@@ -40,9 +41,9 @@ from .names import parse_number, rs_name
 from .program import Program
 from .script import Script, ScriptError, parse_script
 
-__all__ = ["NodeMapper", "Options", "Scope", "attr_value", "children", "define", "err",
-           "first_success", "int_attr", "memory_write", "one_child", "parse_attr", "report",
-           "site_def", "status_branch", "units"]
+__all__ = ["Handler", "NodeMapper", "Options", "Scope", "attr_value", "children", "define",
+           "err", "first_success", "int_attr", "memory_write", "one_child", "parse_attr",
+           "report", "site_def", "status_branch", "units"]
 
 
 @dataclass(frozen=True)
@@ -104,6 +105,10 @@ class NodeMapper(Protocol):
     def node(self, el: Element, sc: Scope) -> str:
         """The name of the definition that stands for ``el`` (mapped on the way)."""
         ...
+
+
+#: how a node is mapped: ``(mapper, element, scope) -> the name standing for it``
+Handler = Callable[[NodeMapper, Element, Scope], str]
 
 
 def attr_value(text: str) -> object:

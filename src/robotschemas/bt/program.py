@@ -1,8 +1,9 @@
 """The RS program an import builds: definitions, basic schemas, automata, comments.
 
-:class:`Program` collects what the mapping (``bt/nodes.py``) produces, gives every
-definition a fresh name (so that no two tree nodes are ever one SI by Definition 7),
-remembers which XML element each name stands for, and prints the RS text.
+:class:`Program` collects what the mapping (``bt/nodes.py`` and the modules it
+dispatches to) produces, gives every definition a fresh name (so that no two tree nodes
+are ever one SI by Definition 7), remembers which XML element each name stands for, and
+prints the RS text.
 
 Examples
 --------
