@@ -6,6 +6,13 @@ place in the format, so an ended state is written with a self-loop labelled ``ok
 ``abort``; on reading, such self-loops become statuses again and are removed.  On input
 labels may also be unquoted, and ``i`` (the CADP name) is read as ``tau``.
 
+The reader is vectorised: the lines of the usual shape (``(12,"a?1",7)`` or
+``(12,a,7)``, no blanks) are cut and converted with a few numpy passes over the bytes of
+the whole file; every other line (blanks inside, odd quoting, an error) goes through
+the line reader of :mod:`robotschemas.equivalence._aut_lines`, which is also the
+reference the tests hold this one to.  The header's counts are claims checked against
+the body, never sizes to allocate.
+
 Examples
 --------
 >>> import io
@@ -25,27 +32,23 @@ des (0, 2, 2)
 from __future__ import annotations
 
 import os
-import re
-from collections.abc import Iterable
 from typing import IO, Any
 
 import numpy as np
 
+from robotschemas.equivalence._aut_fast import PAD, read_body
+from robotschemas.equivalence._aut_lines import (
+    RESERVED,
+    AutFormatError,
+    check_state_count,
+    parse_header,
+)
 from robotschemas.equivalence._common import check_lts
-from robotschemas.semantics.lts import ABORT, LTS, OK, RUNNING, STATUS_NAMES, TAU
+from robotschemas.semantics.lts import LTS, RUNNING
 
 __all__ = ["AutFormatError", "read_aut", "write_aut"]
 
-_HEADER = re.compile(r"^\s*des\s*\(\s*(\d+)\s*,\s*(\d+)\s*,\s*(\d+)\s*\)\s*$")
-_RESERVED = ("ok", "abort")
-
-
-class AutFormatError(ValueError):
-    """A malformed ``.aut`` file; ``line`` is the 1-based line number."""
-
-    def __init__(self, line: int, message: str) -> None:
-        super().__init__(f"line {line}: {message}")
-        self.line = line
+_BOM = b"\xef\xbb\xbf"
 
 
 def write_aut(lts: LTS, path_or_file: str | os.PathLike[str] | IO[str]) -> None:
@@ -61,13 +64,23 @@ def write_aut(lts: LTS, path_or_file: str | os.PathLike[str] | IO[str]) -> None:
     for text in lts.labels:
         if '"' in text or "\n" in text or "\r" in text:
             raise ValueError(f"lts label {text!r} cannot be written in .aut format")
-        if text in _RESERVED:
+        if text in RESERVED:
             raise ValueError(f"lts label {text!r} is reserved for end statuses in .aut files")
-    ended = np.flatnonzero(lts.status != RUNNING).tolist()
-    lines = [f"des ({lts.initial}, {lts.num_transitions + len(ended)}, {lts.num_states})"]
-    lines.extend(f'({s},"{a}",{t})' for s, a, t in lts.transitions())
-    lines.extend(f'({s},"{STATUS_NAMES[int(lts.status[s])]}",{s})' for s in ended)
-    text = "\n".join(lines) + "\n"
+    ended = np.flatnonzero(lts.status != RUNNING)
+    head = f"des ({lts.initial}, {lts.num_transitions + len(ended)}, {lts.num_states})\n"
+    quoted = [f'"{a}"' for a in lts.labels] + ['"ok"', '"abort"']
+    src = np.concatenate([lts.src, ended]).astype(np.int64)
+    lab = np.concatenate([lts.lab, len(lts.labels) - 1 + lts.status[ended]]).astype(np.int64)
+    dst = np.concatenate([lts.dst, ended]).astype(np.int64)
+    chunks = [head]
+    step = 1 << 16
+    for lo in range(0, src.shape[0], step):
+        hi = lo + step
+        chunks.append("".join(
+            f"({s},{quoted[a]},{t})\n"
+            for s, a, t in zip(src[lo:hi].tolist(), lab[lo:hi].tolist(), dst[lo:hi].tolist(),
+                               strict=True)))
+    text = "".join(chunks)
     if isinstance(path_or_file, str | os.PathLike):
         with open(path_or_file, "w", encoding="utf-8") as fh:
             fh.write(text)
@@ -79,91 +92,67 @@ def write_aut(lts: LTS, path_or_file: str | os.PathLike[str] | IO[str]) -> None:
         )
 
 
-def read_aut(path_or_file: str | os.PathLike[str] | IO[str] | Any) -> LTS:
-    """Read an ``.aut`` file from a path or an open text file.
+def read_aut(path_or_file: str | os.PathLike[str] | IO[str] | IO[bytes] | Any) -> LTS:
+    """Read an ``.aut`` file from a path or an open (text or binary) file.
+
+    Lines end in ``\\n`` or ``\\r\\n``; a UTF-8 byte-order mark at the start is skipped.
 
     Raises
     ------
     AutFormatError
         With the line number, for a bad header, a bad transition line, a state number
-        out of range, a wrong transition count or conflicting end statuses.
+        out of range, a wrong transition count, more states than the transitions can
+        justify (see :data:`~robotschemas.equivalence._aut_lines.ISOLATED_LIMIT`),
+        conflicting end statuses or text that is not UTF-8.
     """
     if isinstance(path_or_file, str | os.PathLike):
-        with open(path_or_file, encoding="utf-8") as fh:
-            return _parse(fh)
+        with open(path_or_file, "rb") as fh:
+            size = os.fstat(fh.fileno()).st_size
+            data = bytearray(size + PAD)  # read in place, with room for word reads
+            got = fh.readinto(memoryview(data)[:size])
+        return read_aut_bytes(data, got)
     if hasattr(path_or_file, "read"):
-        return _parse(path_or_file)
+        raw = path_or_file.read()
+        text = raw.encode("utf-8", "surrogateescape") if isinstance(raw, str) else bytes(raw)
+        return read_aut_bytes(text)
     raise TypeError(
         f"path_or_file must be a path or a text file, not {type(path_or_file).__name__}"
     )
 
 
-def _parse(lines: Iterable[str]) -> LTS:
-    header: tuple[int, int, int] | None = None
-    edges: list[tuple[int, str, int]] = []
-    status: list[int] = []
-    count = 0
-    last = 0
-    for number, raw in enumerate(lines, start=1):
-        last = number
-        line = raw.strip()
-        if not line:
-            continue
-        if header is None:
-            match = _HEADER.match(line)
-            if match is None:
-                raise AutFormatError(
-                    number, f"expected 'des (initial, transitions, states)', got {line[:60]!r}"
-                )
-            header = (int(match[1]), int(match[2]), int(match[3]))
-            if header[2] == 0:
-                raise AutFormatError(number, "the LTS must have at least one state")
-            if header[0] >= header[2]:
-                raise AutFormatError(number, f"initial state {header[0]} is not below {header[2]}")
-            status = [RUNNING] * header[2]
-            continue
-        s, label, t = _transition(line, number, header[2])
-        count += 1
-        if label in _RESERVED and s == t:
-            new = OK if label == "ok" else ABORT
-            if status[s] not in (RUNNING, new):
-                raise AutFormatError(number, f"state {s} is marked both ok and abort")
-            status[s] = new
-        else:
-            edges.append((s, label, t))
-    if header is None:
-        raise AutFormatError(max(last, 1), "empty file: no 'des' header")
-    if count != header[1]:
+def read_aut_bytes(data: bytes | bytearray, size: int | None = None) -> LTS:
+    """Read the ``.aut`` text ``data[:size]`` (UTF-8 bytes; what follows is ignored)."""
+    end = len(data) if size is None else size
+    view = memoryview(data)[:end]
+    at = 3 if bytes(view[:3]) == _BOM else 0
+    lines = data.count(b"\n", 0, end) + (end > 0 and data[end - 1] != 10)
+    number = 1
+    while True:
+        cut = bytes(view[at:]).find(b"\n") if at < end else -1
+        stop = end if cut < 0 else at + cut
+        raw = bytes(view[at:stop])
+        try:
+            text = raw.decode("utf-8").strip()
+        except UnicodeDecodeError as e:
+            raise AutFormatError(
+                number, f"not UTF-8 text (byte 0x{raw[e.start]:02x} at column {e.start + 1})"
+            ) from None
+        if text:
+            header = parse_header(text, number)
+            break
+        if stop >= end:
+            raise AutFormatError(max(lines, 1), "empty file: no 'des' header")
+        at, number = stop + 1, number + 1
+    start = min(stop + 1, end)
+    last = end
+    while last > start and data[last - 1] in b" \t\r\n\x0b\x0c":
+        last -= 1  # trailing blank lines and spaces are no transitions
+    upper = data.count(b"\n", start, last) + 1 if last > start else 0
+    check_state_count(header, upper, number)  # before allocating one status per state
+    body = read_body(data, start, last, header[2], number + 1)
+    if body.transitions != header[1]:
         raise AutFormatError(
-            last, f"the header announces {header[1]} transitions but the file has {count}"
+            lines, f"the header announces {header[1]} transitions but the file has {body.transitions}"
         )
-    return LTS.from_edges(header[2], edges, status=status, initial=header[0])
-
-
-def _transition(line: str, number: int, n: int) -> tuple[int, str, int]:
-    if not (line.startswith("(") and line.endswith(")")):
-        raise AutFormatError(number, f"expected '(source,\"label\",target)', got {line[:60]!r}")
-    body = line[1:-1]
-    first, last = body.find(","), body.rfind(",")
-    if first < 0 or first == last:
-        raise AutFormatError(number, f"expected three fields, got {line[:60]!r}")
-    fields = (body[:first].strip(), body[first + 1 : last].strip(), body[last + 1 :].strip())
-    try:
-        s, t = int(fields[0]), int(fields[2])
-    except ValueError:
-        raise AutFormatError(number, f"state numbers must be integers, got {line[:60]!r}") from None
-    for x in (s, t):
-        if not 0 <= x < n:
-            raise AutFormatError(number, f"state {x} is out of range 0..{n - 1}")
-    label = fields[1]
-    if label.startswith('"'):
-        if len(label) < 2 or not label.endswith('"') or '"' in label[1:-1]:
-            raise AutFormatError(number, f"badly quoted label {label[:60]!r}")
-        label = label[1:-1]
-    elif '"' in label:
-        raise AutFormatError(number, f"badly quoted label {label[:60]!r}")
-    if not label:
-        raise AutFormatError(number, "empty label")
-    if label == "i":
-        label = TAU
-    return s, label, t
+    check_state_count(header, body.transitions, number)
+    return LTS(body.labels, header[0], body.status, body.src, body.lab, body.dst)
