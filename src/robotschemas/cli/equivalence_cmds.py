@@ -1,37 +1,49 @@
-"""``rs equal`` and ``rs minimize``: process equality (SPEC section 5, paper section 4)."""
+"""``rs equal`` and ``rs minimize``: process equality and minimisation (paper section 4).
+
+Operands are plans (a definition NAME or ``-e TERM`` of an RS file) or Aldebaran
+``.aut`` files, compared as mCRL2's ``ltscompare`` does: from their initial states.
+Exit codes of ``rs equal``: 0 equal, 1 not equal, 2 misuse or bad input, 3 not decided
+(an exploration bound, ``--timeout``, or ``--algebraic`` normal forms that differ).
+The modules that do the work are imported when a command runs, not when ``rs`` starts.
+"""
 
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
-from typing import Any
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from types import FrameType
+from typing import TYPE_CHECKING, Any
 
-from ..equivalence import (
-    EQUIVALENCES,
-    METHODS,
-    check_method,
-    compare,
-    minimize,
-    partition,
-    read_aut,
-    write_aut,
-)
-from ..equivalence.aut import AutFormatError
-from ..semantics.explore import Exploration
-from .common import CommandError, emit_json, importer_options
-from .semantics_cmds import add_exploration_options, explore_target
+from .common import CommandError, emit_json, non_negative
+from .semantics_cmds import add_exploration_options
 
-__all__ = ["register"]
+if TYPE_CHECKING:
+    from ..semantics.lts import LTS
 
+__all__ = ["EQUIVALENCES", "METHOD_NAMES", "UNDECIDED", "read_aut_file", "register"]
+
+#: the exit code of an answer that was not reached
+UNDECIDED = 3
+EQUIVALENCES = ("strong", "branching", "trace")
+#: the methods of ``equivalence.METHODS``, written out so that ``rs`` starts without numpy
+#: (a test keeps the two the same)
+METHOD_NAMES = ("strong: signature, hopcroft, paige-tarjan, kanellakis-smolka, naive; "
+                "branching: signature, groote-wijs, groote-vaandrager, naive; trace: subset")
 _NAMES = {"strong": "strongly bisimilar", "branching": "branching bisimilar",
           "trace": "trace equivalent"}
 
 
 def register(sub: Any) -> None:
     p = sub.add_parser("equal", help="are two processes equal (bisimilar, trace equivalent)?")
-    p.add_argument("file", help="an RS file")
+    p.add_argument("file", help="an RS file, or an Aldebaran .aut file")
     p.add_argument("names", nargs="*", metavar="NAME",
-                   help="definitions to compare (with -e TERM, two operands in all)")
+                   help="definitions or .aut files to compare (with -e TERM, two operands "
+                   "in all): 'rs equal a.aut b.aut', 'rs equal plan.rs NAME b.aut'")
     p.add_argument("-e", dest="exprs", action="append", default=[], metavar="TERM",
                    help="a term to compare (repeatable)")
     p.add_argument("--equiv", choices=EQUIVALENCES, default="strong",
@@ -39,7 +51,10 @@ def register(sub: Any) -> None:
     p.add_argument("--ignore-status", action="store_true",
                    help="do not tell ok and abort ends apart")
     p.add_argument("--algebraic", action="store_true",
-                   help="decide by rewriting both to normal form with the verified laws")
+                   help="decide by rewriting both to normal form with the verified laws "
+                   "(exit 3 when the normal forms differ: not decided)")
+    p.add_argument("--timeout", type=non_negative, metavar="SECONDS",
+                   help="give up after SECONDS (the answer is then 'not decided', exit 3)")
     p.add_argument("--json", action="store_true")
     add_exploration_options(p)
     p.set_defaults(handler=cmd_equal)
@@ -51,43 +66,160 @@ def register(sub: Any) -> None:
     p.add_argument("-e", dest="expr", metavar="TERM", help="a term instead of a definition")
     p.add_argument("--equiv", choices=EQUIVALENCES, default="strong")
     p.add_argument("--ignore-status", action="store_true")
+    p.add_argument("--no-reach", action="store_true",
+                   help="minimise every state of the .aut file, not only the part reachable "
+                   "from its initial state")
     p.add_argument("--aut", metavar="OUT", help="write the minimised LTS as .aut")
-    methods = "; ".join(f"{e}: {', '.join(METHODS[e])}" for e in EQUIVALENCES)
+    p.add_argument("--dot", metavar="OUT", help="write the minimised LTS as graphviz DOT")
+    p.add_argument("--svg", metavar="OUT", help="draw the minimised LTS as SVG (graphviz)")
     p.add_argument("--method", metavar="NAME",
-                   help=f"the algorithm ({methods}); default: the fastest")
+                   help=f"the algorithm ({METHOD_NAMES}); default: the fastest")
+    p.add_argument("--timeout", type=non_negative, metavar="SECONDS",
+                   help="give up after SECONDS (exit 3, nothing written)")
     p.add_argument("--json", action="store_true")
     add_exploration_options(p)
     p.set_defaults(handler=cmd_minimize)
 
 
-def _operands(args: argparse.Namespace) -> list[tuple[str | None, str | None, str]]:
-    ops: list[tuple[str | None, str | None, str]] = [(n, None, n) for n in args.names]
-    ops += [(None, e, e) for e in args.exprs]
+# ------------------------------------------------------------------ time limit
+
+class _TimeUp(Exception):
+    """Raised by the ``--timeout`` alarm (between two Python steps of the work)."""
+
+
+@contextmanager
+def _time_limit(seconds: float | None) -> Iterator[None]:
+    """Raise :class:`_TimeUp` in the main thread after ``seconds`` (None: no limit)."""
+    if not seconds:
+        yield
+        return
+
+    def ring(signum: int, frame: FrameType | None) -> None:
+        raise _TimeUp
+
+    try:
+        old = signal.signal(signal.SIGALRM, ring)
+    except (ValueError, AttributeError):
+        raise CommandError("rs: error: --timeout works only in the main thread of a "
+                           "Unix process") from None
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+# ------------------------------------------------------------------ operands
+
+@dataclass(frozen=True)
+class _Operand:
+    kind: str  # "aut", "name" or "expr"
+    text: str
+
+
+def _is_aut(path: str) -> bool:
+    return path.lower().endswith(".aut")
+
+
+def _operands(args: argparse.Namespace) -> list[_Operand]:
+    if _is_aut(args.file):
+        ops = [_Operand("aut", args.file)]
+        for name in args.names:
+            if not _is_aut(name):
+                raise CommandError(f"rs: error: {name!r} is not an .aut file; to compare "
+                                   "a plan with an .aut file, give the plan first: "
+                                   "rs equal PLAN.rs NAME OTHER.aut")
+            ops.append(_Operand("aut", name))
+        if args.exprs:
+            raise CommandError("rs: error: -e TERM needs an RS file as the first argument")
+    else:
+        ops = [_Operand("aut" if _is_aut(n) else "name", n) for n in args.names]
+        ops += [_Operand("expr", e) for e in args.exprs]
     if len(ops) != 2:
-        raise CommandError(f"rs: error: give exactly two processes to compare (names or "
-                           f"-e TERM), got {len(ops)}")
+        raise CommandError(f"rs: error: give exactly two processes to compare (names, "
+                           f".aut files or -e TERM), got {len(ops)}")
     return ops
 
+
+def read_aut_file(path: str) -> LTS:
+    """Read an ``.aut`` file for a command: located errors, no traceback."""
+    from ..equivalence.aut import AutFormatError, read_aut
+
+    try:
+        return read_aut(path)
+    except FileNotFoundError:
+        raise CommandError(f"rs: error: cannot read {path}: no such file") from None
+    except IsADirectoryError:
+        raise CommandError(f"rs: error: cannot read {path}: it is a directory") from None
+    except AutFormatError as e:
+        raise CommandError(f"{path}:{e.line}: error: {e.message}") from None
+    except OSError as e:
+        raise CommandError(f"rs: error: cannot read {path}: {e.strerror}") from None
+
+
+def _reachable_part(lts: LTS) -> LTS:
+    from ..equivalence._common import reachable, restrict
+
+    keep = reachable(lts)
+    return lts if bool(keep.all()) else restrict(lts, keep)
+
+
+# ------------------------------------------------------------------ rs equal
 
 def cmd_equal(args: argparse.Namespace) -> int:
     ops = _operands(args)
     if args.algebraic:
+        if any(op.kind == "aut" for op in ops):
+            raise CommandError("rs: error: --algebraic rewrites plans; it cannot compare "
+                               ".aut files")
         return _equal_algebraic(args, ops)
-    exps: list[Exploration] = [explore_target(args.file, n, e, args, not args.json)
-                               for n, e, _ in ops]
-    complete = all(x.complete for x in exps)
-    states = [x.lts.num_states for x in exps]
-    if not complete:
-        reason = next(x.reason for x in exps if not x.complete)
-        out = {"equal": None, "equivalence": args.equiv, "witness": None, "states": states,
-               "complete": False, "reason": reason}
-        if args.json:
-            emit_json(out)
-        else:
-            sys.stdout.write(f"inconclusive: {reason}; raise --max-states to decide\n")
-        return 1
-    result = compare(exps[0].lts, exps[1].lts, args.equiv, args.ignore_status)
+    stage = "reading"
+    try:
+        with _time_limit(args.timeout):
+            ltss = []
+            for op in ops:
+                stage = f"reading {op.text}" if op.kind == "aut" else f"exploring {op.text}"
+                got = _operand_lts(args, op)
+                if got is None:
+                    return UNDECIDED
+                ltss.append(got)
+            stage = "comparing"
+            from ..equivalence import compare
+
+            result = compare(ltss[0], ltss[1], args.equiv, args.ignore_status)
+    except _TimeUp:
+        return _undecided(args, f"no answer within --timeout {args.timeout:g} s "
+                          f"(stopped while {stage})")
+    return _report_equal(args, ops, ltss, result)
+
+
+def _operand_lts(args: argparse.Namespace, op: _Operand) -> LTS | None:
+    if op.kind == "aut":
+        return _reachable_part(read_aut_file(op.text))
+    from .semantics_cmds import explore_target
+
+    name, expr = (op.text, None) if op.kind == "name" else (None, op.text)
+    exp = explore_target(args.file, name, expr, args, not args.json)
+    if not exp.complete:
+        _undecided(args, f"{exp.reason}; raise --max-states to decide")
+        return None
+    return exp.lts
+
+
+def _undecided(args: argparse.Namespace, reason: str) -> int:
+    if args.json:
+        emit_json({"equal": None, "equivalence": args.equiv, "witness": None,
+                   "complete": False, "reason": reason})
+    else:
+        sys.stdout.write(f"not decided: {reason}\n")
+    return UNDECIDED
+
+
+def _report_equal(args: argparse.Namespace, ops: list[_Operand], ltss: list[LTS],
+                  result: Any) -> int:
     w = result.witness
+    states = [x.num_states for x in ltss]
     if args.json:
         emit_json({"equal": result.equal, "equivalence": args.equiv,
                    "witness": list(w.trace) if w else None, "states": states,
@@ -95,12 +227,11 @@ def cmd_equal(args: argparse.Namespace) -> int:
                    "formula": w.formula if w else None,
                    "explanation": w.explanation if w else None})
         return 0 if result.equal else 1
-    a, b = ops[0][2], ops[1][2]
+    a, b = ops[0].text, ops[1].text
     kind = _NAMES[args.equiv] + (" (ignoring ok/abort)" if args.ignore_status else "")
     if result.equal:
         sys.stdout.write(f"{a} and {b} are {kind} ({states[0]} and {states[1]} states)\n")
         return 0
-    assert w is not None
     side = a if w.holds_in == 0 else b
     sys.stdout.write(
         f"{a} and {b} are NOT {kind} ({states[0]} and {states[1]} states)\n"
@@ -110,16 +241,16 @@ def cmd_equal(args: argparse.Namespace) -> int:
     return 1
 
 
-def _equal_algebraic(args: argparse.Namespace,
-                     ops: list[tuple[str | None, str | None, str]]) -> int:
+def _equal_algebraic(args: argparse.Namespace, ops: list[_Operand]) -> int:
     from ..algebra.rewrite import normalize
     from ..loader import resolve_target
     from ..syntax.printer import format_term
-    from .common import load
+    from .common import importer_options, load
 
     loaded = load(args.file, options=importer_options(args))
     results = []
-    for name, expr, _ in ops:
+    for op in ops:
+        name, expr = (op.text, None) if op.kind == "name" else (None, op.text)
         model, term = resolve_target(loaded.program, name, expr)
         if name is not None:
             info = model.schemas[name]
@@ -133,56 +264,116 @@ def _equal_algebraic(args: argparse.Namespace,
                    "normal_forms": [format_term(r.term) for r in results],
                    "proofs": [[{"law": s.law, "term": s.term} for s in r.steps]
                               for r in results]})
-        return 0 if same else 1
-    for (_, _, label), r in zip(ops, results, strict=True):
-        sys.stdout.write(f"{label}:\n{r.proof()}\n")
+        return 0 if same else UNDECIDED
+    for op, r in zip(ops, results, strict=True):
+        sys.stdout.write(f"{op.text}:\n{r.proof()}\n")
     if same:
         sys.stdout.write(f"equal: both sides rewrite to {format_term(results[0].term)} with "
                          "laws that hold under strong bisimilarity\n")
         return 0
     sys.stdout.write("not decided by the algebra: the normal forms differ (use rs equal "
                      "without --algebraic to decide semantically)\n")
-    return 1
+    return UNDECIDED
 
+
+# ------------------------------------------------------------------ rs minimize
 
 def cmd_minimize(args: argparse.Namespace) -> int:
-    method = args.method
+    from ..equivalence.minimize import check_method
+
     try:
-        check_method(args.equiv, method)  # before exploring
+        check_method(args.equiv, args.method)  # before exploring
     except ValueError as e:
         raise CommandError(f"rs: error: --{e}") from None
-    if args.file.endswith(".aut"):
-        if args.name or args.expr:
-            raise CommandError("rs: error: an .aut file takes no NAME or -e")
-        try:
-            lts = read_aut(args.file)
-        except FileNotFoundError:
-            raise CommandError(f"rs: error: cannot read {args.file}: no such file") from None
-        except AutFormatError as e:
-            raise CommandError(f"{args.file}:{getattr(e, 'line', 0)}: error: {e}") from None
-        where = args.file
-    else:
-        exp = explore_target(args.file, args.name, args.expr, args, not args.json)
-        if not exp.complete:
-            raise CommandError(f"rs: error: exploration incomplete ({exp.reason}); the "
-                               "minimised LTS would be meaningless; raise --max-states")
-        lts = exp.lts
-        where = args.name or "term"
-    blocks = partition(lts, args.equiv, ignore_status=args.ignore_status, method=method)
-    small = minimize(lts, args.equiv, args.ignore_status, method=method)
-    if args.aut:
-        write_aut(small, args.aut)
+    outputs = [p for p in (args.aut, args.dot, args.svg) if p]
+    for path in outputs:
+        _check_output(path, args.file)
+    aut = _is_aut(args.file)
+    if aut and (args.name or args.expr):
+        raise CommandError("rs: error: an .aut file takes no NAME or -e")
+    if not aut and args.no_reach:
+        raise CommandError("rs: error: --no-reach is for .aut files (a plan's LTS is "
+                           "reachable by construction)")
+    stage = "reading"
+    try:
+        with _time_limit(args.timeout):
+            if aut:
+                whole = read_aut_file(args.file)
+                lts = whole if args.no_reach else _reachable_part(whole)
+                where = args.file
+            else:
+                from .semantics_cmds import explore_target
+
+                stage = "exploring"
+                exp = explore_target(args.file, args.name, args.expr, args, not args.json)
+                if not exp.complete:
+                    raise CommandError(f"rs: error: exploration incomplete ({exp.reason}); "
+                                       "the minimised LTS would be meaningless; raise "
+                                       "--max-states", UNDECIDED)
+                lts = whole = exp.lts
+                where = args.name or "term"
+            stage = "minimising"
+            from ..equivalence.minimize import minimize_with_blocks
+
+            blocks, small = minimize_with_blocks(lts, args.equiv, args.ignore_status,
+                                                 args.method)
+    except _TimeUp:
+        raise CommandError(f"rs: error: not finished within --timeout {args.timeout:g} s "
+                           f"(stopped while {stage}); nothing written", UNDECIDED) from None
+    _write_outputs(args, small, where)
     out = {"states": lts.num_states, "transitions": lts.num_transitions,
+           "reachable_only": not args.no_reach,
+           "file_states": whole.num_states,
            "blocks": int(blocks.max()) + 1 if len(blocks) else 0,
            "minimized_states": small.num_states,
            "minimized_transitions": small.num_transitions, "equivalence": args.equiv}
     if args.json:
         emit_json(out)
-    else:
-        sys.stdout.write(
-            f"{where}: {out['states']} states, {out['transitions']} transitions -> "
-            f"{out['blocks']} classes of {_NAMES[args.equiv]} states; minimised LTS has "
-            f"{small.num_states} states and {small.num_transitions} transitions\n")
-        if args.aut:
-            sys.stdout.write(f"  wrote {args.aut}\n")
+        return 0
+    part = ""
+    if aut and not args.no_reach and whole.num_states != lts.num_states:
+        part = f" reachable (of {whole.num_states})"
+    sys.stdout.write(
+        f"{where}: {out['states']}{part} states, {out['transitions']} transitions -> "
+        f"{out['blocks']} classes of {_NAMES[args.equiv]} states; minimised LTS has "
+        f"{small.num_states} states and {small.num_transitions} transitions\n")
+    for what, path in (("aut", args.aut), ("dot", args.dot), ("svg", args.svg)):
+        if path:
+            sys.stdout.write(f"  wrote {path} ({what})\n")
     return 0
+
+
+def _check_output(path: str, source: str) -> None:
+    """Refuse to write over the file the command reads, or into a missing folder."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise CommandError(f"rs: error: cannot write {path}: no such folder {folder}")
+    if os.path.exists(path) and os.path.exists(source) and os.path.samefile(path, source):
+        raise CommandError(f"rs: error: {path} is the input file; give another output "
+                           "name")
+
+
+def _write_outputs(args: argparse.Namespace, small: LTS, where: str) -> None:
+    if args.aut:
+        from ..equivalence.aut import write_aut
+
+        try:
+            write_aut(small, args.aut)
+        except OSError as e:
+            raise CommandError(f"rs: error: cannot write {args.aut}: {e.strerror}") from None
+    if args.dot or args.svg:
+        from ..viz.dot import large_picture_note, lts_to_dot, render_svg
+
+        note = large_picture_note(small)
+        if note:
+            sys.stderr.write(f"rs: note: {note}\n")
+        text = lts_to_dot(small, f"{where} minimised ({args.equiv})")
+        for path, svg in ((args.dot, False), (args.svg, True)):
+            if path:
+                body = render_svg(text) if svg else text
+                try:
+                    with open(path, "w", encoding="utf-8") as fh:
+                        fh.write(body)
+                except OSError as e:
+                    raise CommandError(f"rs: error: cannot write {path}: {e.strerror}") \
+                        from None

@@ -35,6 +35,7 @@ from robotschemas.equivalence.minimize import (
     METHODS,
     check_method,
     minimize,
+    minimize_with_blocks,
     partition,
     quotient,
 )
@@ -70,6 +71,7 @@ __all__ = [
     "has_trace",
     "kanellakis_smolka",
     "minimize",
+    "minimize_with_blocks",
     "naive_branching",
     "naive_strong",
     "naive_traces",

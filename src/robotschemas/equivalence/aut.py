@@ -151,8 +151,7 @@ def read_aut_bytes(data: bytes | bytearray, size: int | None = None) -> LTS:
     check_state_count(header, upper, number)  # before allocating one status per state
     body = read_body(data, start, last, header[2], number + 1)
     if body.transitions != header[1]:
-        raise AutFormatError(
-            lines, f"the header announces {header[1]} transitions but the file has {body.transitions}"
-        )
+        raise AutFormatError(lines, f"the header announces {header[1]} transitions but the "
+                             f"file has {body.transitions}")
     check_state_count(header, body.transitions, number)
     return LTS(body.labels, header[0], body.status, body.src, body.lab, body.dst)

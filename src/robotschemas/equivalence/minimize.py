@@ -52,7 +52,7 @@ from robotschemas.equivalence.splitting import groote_vaandrager, kanellakis_smo
 from robotschemas.equivalence.traces import determinize, trace_partition
 from robotschemas.semantics.lts import ABORT, LTS, OK
 
-__all__ = ["METHODS", "check_method", "minimize", "partition", "quotient"]
+__all__ = ["METHODS", "check_method", "minimize", "minimize_with_blocks", "partition", "quotient"]
 
 Method = Callable[..., IntArray]
 
@@ -204,12 +204,36 @@ def minimize(
     >>> minimize(lts).num_states, minimize(lts, "branching").num_states
     (3, 2)
     """
+    return minimize_with_blocks(lts, equivalence, ignore_status, method)[1]
+
+
+def minimize_with_blocks(
+    lts: LTS,
+    equivalence: str = "strong",
+    ignore_status: bool = False,
+    method: str | None = None,
+) -> tuple[IntArray, LTS]:
+    """The classes of ``lts`` (as :func:`partition`) and the minimised LTS, refined once.
+
+    For ``"trace"`` the classes are those of :func:`partition` and the LTS that of
+    :func:`minimize` (two computations: the classes of a non-deterministic LTS are
+    not the states of its minimal deterministic one).
+
+    Examples
+    --------
+    >>> from robotschemas.semantics.lts import LTS
+    >>> lts = LTS.from_edges(3, [(0, "tau", 1), (1, "a", 2)])
+    >>> blocks, small = minimize_with_blocks(lts, "branching")
+    >>> blocks.tolist(), small.num_states
+    ([0, 0, 1], 2)
+    """
     check_lts(lts)
     equivalence = check_equivalence(equivalence)
     ignore_status = check_bool(ignore_status, "ignore_status")
     if equivalence == "trace":
         check_method("trace", method)
         auto = determinize(lts, ignore_status)
-        return quotient(auto, strong_signature(auto, ignore_status=ignore_status))
+        small = quotient(auto, strong_signature(auto, ignore_status=ignore_status))
+        return trace_partition(lts, ignore_status=ignore_status), small
     blocks = _pick(lts, equivalence, method)(lts, ignore_status=ignore_status)
-    return quotient(lts, blocks, drop_inert_tau=equivalence == "branching")
+    return blocks, quotient(lts, blocks, drop_inert_tau=equivalence == "branching")

@@ -24,7 +24,7 @@ from collections.abc import Callable
 from ..errors import RSError
 from ..semantics.lts import ABORT, LTS, OK
 
-__all__ = ["DotUnavailable", "lts_to_dot", "render_svg"]
+__all__ = ["LARGE_PICTURE", "DotUnavailable", "large_picture_note", "lts_to_dot", "render_svg"]
 
 MAX_DRAWN_STATES = 2_000
 
@@ -81,3 +81,29 @@ def render_svg(dot_text: str) -> str:
     if proc.returncode != 0:
         raise RSError(f"dot failed: {proc.stderr.strip()[:200]}")
     return proc.stdout
+
+
+#: past this many states a picture whose labels are mostly ``tau`` is hard to read
+LARGE_PICTURE = 40
+
+
+def large_picture_note(lts: LTS, hide_tau_available: bool = False) -> str | None:
+    """A sentence for the user when the picture of ``lts`` will be hard to read.
+
+    >>> from ..semantics.lts import LTS
+    >>> large_picture_note(LTS.from_edges(2, [(0, "tau", 1)])) is None
+    True
+    >>> big = LTS.from_edges(50, [(i, "tau", i + 1) for i in range(49)])
+    >>> print(large_picture_note(big, hide_tau_available=True))  # doctest: +ELLIPSIS
+    the picture has 50 states and 49 transitions (100% tau), ...; --hide-tau draws ...
+    """
+    n, m = lts.num_states, lts.num_transitions
+    if n <= LARGE_PICTURE:
+        return None
+    tau = lts.label_id("tau")
+    share = float((lts.lab == tau).mean()) if m and tau >= 0 else 0.0
+    text = (f"the picture has {n} states and {m} transitions ({share:.0%} tau), more than "
+            f"a reader can follow past {LARGE_PICTURE} states")
+    if hide_tau_available:
+        return text + "; --hide-tau draws the branching-minimised LTS instead"
+    return text
