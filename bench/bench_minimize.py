@@ -43,9 +43,20 @@ import time
 from pathlib import Path
 from typing import Any
 
+try:
+    from bench import _minimize_process as _mp
+except ImportError:
+    import _minimize_process as _mp  # type: ignore[no-redef]
+
 TARGET_RANDOM_1E6 = 16.0
 TARGET_BLOWN_1E6 = 7.0
 TARGET_SPEEDUP = 20.0
+#: rs minimize of the 180k-transition file, as a whole process, against bispy alone
+TARGET_PROCESS_SPEEDUP = 20.0
+#: the vectorised .aut reader against the line reader it replaced
+TARGET_READ_SPEEDUP = 10.0
+#: peak RSS of rs minimize --equiv branching, MB per million transitions
+TARGET_BRANCHING_MB_PER_M = 1024.0
 SEEDS = {"random": 2024, "blown-up": 2025}
 MCRL2 = (
     ("random", 100_000, 0.39, "282 k transitions"),
@@ -54,13 +65,15 @@ MCRL2 = (
 )
 
 
-def _make(kind: str, n: int) -> tuple[Any, int]:
+def _make(kind: str, n: int, path: str = "") -> tuple[Any, int]:
     try:
         from bench._lts_gen import blown_up_lts, random_lts
     except ImportError:
         from _lts_gen import blown_up_lts, random_lts  # type: ignore[no-redef]
-    from robotschemas.equivalence import partition
+    from robotschemas.equivalence import partition, read_aut
 
+    if kind == "aut":
+        return read_aut(path), -1
     if kind == "random":
         return random_lts(n, SEEDS[kind]), -1
     big, small = blown_up_lts(n, SEEDS[kind])
@@ -69,7 +82,7 @@ def _make(kind: str, n: int) -> tuple[Any, int]:
 
 def _worker(spec: dict[str, Any]) -> dict[str, Any]:
     """One measured run (executed in a fresh subprocess)."""
-    lts, expected = _make(spec["kind"], spec["n"])
+    lts, expected = _make(spec["kind"], spec["n"], spec.get("path", ""))
     tool = spec["tool"]
     graph = partition0 = None
     if tool == "bispy":
@@ -112,11 +125,12 @@ def _worker(spec: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def _run(kind: str, n: int, tool: str, repeat: int, timeout: float) -> dict[str, Any] | None:
+def _run(kind: str, n: int, tool: str, repeat: int, timeout: float,
+         path: str = "") -> dict[str, Any] | None:
     """Median over ``repeat`` worker subprocesses; None on timeout or failure."""
     runs = []
     for _ in range(repeat):
-        spec = json.dumps({"kind": kind, "n": n, "tool": tool})
+        spec = json.dumps({"kind": kind, "n": n, "tool": tool, "path": path})
         try:
             done = subprocess.run(
                 [sys.executable, str(Path(__file__).resolve()), "--worker", spec],
@@ -158,6 +172,65 @@ def _fmt(r: dict[str, Any] | None) -> str:
     return f"{r['seconds']:8.3f}s {r['peak_mb']:6.0f}MB(+{r['grow_mb']:.0f})"
 
 
+def _process_section(args: argparse.Namespace, repeat: int,
+                     bispy: bool) -> list[tuple[str, bool | None]]:
+    """rs minimize as a whole process, and reading .aut; returns the targets."""
+    import tempfile
+
+    targets: list[tuple[str, bool | None]] = []
+    with tempfile.TemporaryDirectory(prefix="bench-minimize-") as tmp:
+        folder = Path(tmp)
+        f180 = _mp.file_180k(folder)
+        print(f"\nrs minimize as a whole process (start to exit), median of {repeat}, on "
+              f"{f180.name} (60000 states, 180000 transitions):", flush=True)
+        whole = _mp.process(["minimize", str(f180), "--json"], repeat)
+        every = _mp.process(["minimize", str(f180), "--no-reach", "--json"], repeat)
+        peer = _run("aut", 0, "bispy", 1, args.bispy_timeout, str(f180)) if bispy else None
+        for name, r in (("rs minimize F.aut (reachable part)", whole),
+                        ("rs minimize --no-reach F.aut (all states)", every),
+                        ("bispy Paige-Tarjan alone, all states", peer)):
+            if r is None:
+                print(f"  {name:44} -")
+                continue
+            extra = ""
+            if "output" in r:
+                extra = f"{r['output']['states']} states -> {r['output']['blocks']} blocks"
+            elif "blocks" in r:
+                extra = f"{r['states']} states -> {r['blocks']} blocks"
+            print(f"  {name:44} {r['seconds']:8.3f} s  {r['peak_mb']:6.0f} MB  {extra}",
+                  flush=True)
+        if every is not None and peer is not None:
+            speed = peer["seconds"] / every["seconds"]
+            targets.append((f"rs minimize --no-reach (whole process) at least "
+                            f"{TARGET_PROCESS_SPEEDUP:g}x bispy's Paige-Tarjan alone on "
+                            f"180k transitions (measured {speed:.1f}x)",
+                            speed >= TARGET_PROCESS_SPEEDUP))
+            if whole is not None:
+                print(f"  default (reachable part): {peer['seconds'] / whole['seconds']:.1f}x "
+                      "bispy's time on all states")
+        big = _mp.file_2m(folder, int(args.read_states))
+        fast, lines = _mp.read_figures(big, repeat)
+        print(f"\nreading {big.name} ({big.stat().st_size / 1e6:.0f} MB):", flush=True)
+        for name, r in (("read_aut (vectorised)", fast), ("the line reader", lines)):
+            if r is not None:
+                print(f"  {name:44} {r['seconds']:8.3f} s  {r['peak_mb']:6.0f} MB  "
+                      f"{r['transitions']} transitions", flush=True)
+        if fast is not None and lines is not None:
+            speed = lines["seconds"] / fast["seconds"]
+            targets.append((f"read_aut at least {TARGET_READ_SPEEDUP:g}x the line reader on "
+                            f"{fast['transitions']} transitions (measured {speed:.1f}x)",
+                            speed >= TARGET_READ_SPEEDUP))
+        br = _mp.process(["minimize", str(big), "--equiv", "branching", "--json"], 1)
+        if br is not None:
+            per = br["peak_mb"] / (br["output"]["transitions"] / 1e6)
+            print(f"  rs minimize --equiv branching {br['seconds']:8.3f} s, peak "
+                  f"{br['peak_mb']:.0f} MB = {per:.0f} MB per million transitions", flush=True)
+            targets.append((f"branching rs minimize within {TARGET_BRANCHING_MB_PER_M:g} MB "
+                            f"per million transitions (measured {per:.0f} MB)",
+                            per <= TARGET_BRANCHING_MB_PER_M))
+    return targets
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="bench_minimize", description=__doc__.split("\n")[0])
     ap.add_argument("--sizes", default="1e4,1e5,1e6", help="comma-separated state counts")
@@ -168,16 +241,31 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-pt", action="store_true", help="skip the Paige-Tarjan runs")
     ap.add_argument("--no-hopcroft", action="store_true", help="skip the hopcroft runs")
     ap.add_argument("--quick", action="store_true", help="sizes 1e4 only, one run each")
+    ap.add_argument("--process-only", action="store_true",
+                    help="only the whole-process figures (rs minimize, reading .aut)")
+    ap.add_argument("--no-process", action="store_true", help="skip the whole-process figures")
+    ap.add_argument("--read-states", type=float, default=710_000,
+                    help="states of the random LTS whose .aut file is read (710000: 2 M "
+                    "transitions)")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
+    ap.add_argument(_mp.WORKER, dest="process_worker", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.worker:
         print(json.dumps(_worker(json.loads(args.worker))))
+        return 0
+    if args.process_worker:
+        print(json.dumps(_mp.worker(json.loads(args.process_worker))))
         return 0
     sizes = [10_000] if args.quick else [int(float(x)) for x in args.sizes.split(",")]
     repeat = 1 if args.quick else args.repeat
     bispy = _have_bispy(not args.no_install)
     if not bispy:
         print("note: bispy is not available; the peer comparison is skipped", flush=True)
+    process_targets: list[tuple[str, bool | None]] = []
+    if not args.no_process:
+        process_targets = _process_section(args, repeat, bispy)
+    if args.process_only:
+        return _verdict(process_targets, [])
     print(
         "strong minimisation, seconds (median) and peak RSS of the worker process "
         "(+ growth during the call)",
@@ -301,6 +389,10 @@ def main(argv: list[str] | None = None) -> int:
                     speedup >= TARGET_SPEEDUP,
                 )
             )
+    return _verdict(process_targets + targets, checks)
+
+
+def _verdict(targets: list[tuple[str, bool | None]], checks: list[tuple[str, bool]]) -> int:
     print("\ntargets and checks")
     ok = True
     for text, passed in targets:
