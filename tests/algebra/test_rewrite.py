@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from robotschemas.algebra import verified
 from robotschemas.algebra.rewrite import RULES, normalize, unused_rules
@@ -104,3 +107,33 @@ def test_the_guard_refuses_a_rewrite_that_sharing_makes_wrong() -> None:
     checked = normalize(t, prog)
     assert not any(s.law == "bi-identity" for s in checked.steps)
     assert any("bi-identity" in note for note in checked.skipped)
+
+
+def test_commutative_operators_simplify_alike_in_either_order() -> None:
+    prog = parse_program(PROGRAM + "schema Timeout[t]\n")
+    for left, right, want in [
+        ("INF # Timeout[10]", "Timeout[10] # INF", "Timeout[10]"),
+        ("Q # P", "P # Q", "P # Q"),
+        ("[Q, P]", "[P, Q]", "[P, Q]"),
+        ("(R # P) # Q", "Q # (P # R)", "P # (Q # R)"),
+        ("Q # (P # Q)", "P # Q", "P # Q"),
+    ]:
+        a, b = normalize(parse_term(left), prog), normalize(parse_term(right), prog)
+        assert format_term(a.term) == format_term(b.term) == want, (left, right)
+        assert all(s.checked for s in a.steps + b.steps)
+    steps = normalize(parse_term("INF # Timeout[10]"), prog).steps
+    assert [s.law for s in steps] == ["bi-comm", "bi-identity"]
+    assert "swapped so that bi-identity applies" in steps[0].description
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(st.sampled_from(["P", "Q", "R", "INF", "OUT[a, 1]"]), min_size=2, max_size=4),
+       st.randoms(use_true_random=False))
+def test_a_hash_chain_has_one_normal_form_whatever_the_order(
+        operands: list[str], rnd: Any) -> None:
+    prog = parse_program(PROGRAM)
+    shuffled = list(operands)
+    rnd.shuffle(shuffled)
+    a = normalize(parse_term(" # ".join(operands)), prog)
+    b = normalize(parse_term(" # ".join(shuffled)), prog)
+    assert format_term(a.term) == format_term(b.term)
