@@ -99,3 +99,54 @@ def test_simplify_json(capsys: pytest.CaptureFixture[str]) -> None:
     data = json.loads(out)
     assert code == 0 and data["normal_form"] == "(A, B)"
     assert next(s["law"] for s in data["steps"]) == "net-identity"
+
+
+def test_laws_say_each_verdict_as_it_comes_and_the_settings(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run(capsys, "laws", "--only", "net-comm", "seq-comm-;", "--tier",
+                         "quick", "--limit", "4", "--jobs", "2")
+    assert code == 0
+    lines = err.splitlines()
+    assert lines[0] == ("rs laws: checking 2 laws (tier quick, strong/branching/trace, timed, "
+                        "at most 4 instances per tier, 3000 states per side, 60 s per law) "
+                        "in 2 processes")
+    assert sorted(line.split("] ")[1].split(":")[0] for line in lines[1:]) == [
+        "net-comm", "seq-comm-;"]
+    assert any("left)" in line for line in lines[1:]) and lines[-1].startswith("  [2/2] ")
+    assert "net-comm" in out and out.rstrip().endswith("or docs/laws.md)")
+    assert "strong: 2 claims agree with the semantics, 0 disagree" in out
+
+
+def test_laws_interrupted_prints_what_was_decided(
+        capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    from robotschemas.algebra import runner
+    from robotschemas.algebra.laws import find_law
+
+    real = runner.check_laws
+
+    def stopped(laws, settings, **kw):  # type: ignore[no-untyped-def]
+        done = real(laws[:1], settings)
+        raise runner.Interrupted(done)
+
+    monkeypatch.setattr(runner, "check_laws", stopped)
+    code, out, err = run(capsys, "laws", "--only", "net-comm", "eq28", "--tier", "quick",
+                         "--limit", "3")
+    assert code == 130
+    assert "net-comm" in out and "eq28" not in out
+    assert err.rstrip().endswith("rs: interrupted after 1 of 2 laws (the table shows those)")
+    assert find_law("eq28")
+
+
+def test_algebraic_equal_says_not_decided_with_exit_3(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "equal", PAPER, "-e", "A ; B", "-e", "B ; A", "--algebraic")
+    assert code == 3 and "not decided by the algebra" in out
+
+
+def test_simplify_orders_commutative_operands(capsys: pytest.CaptureFixture[str]) -> None:
+    forms = []
+    for term in ("INF # (B ; A)", "(B ; A) # INF"):
+        code, out, _ = run(capsys, "simplify", PAPER, "-e", term, "--json")
+        assert code == 0
+        forms.append(json.loads(out)["normal_form"])
+    assert forms == ["B ; A", "B ; A"]

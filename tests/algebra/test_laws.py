@@ -104,3 +104,61 @@ def test_laws_recorded_as_holding_still_hold_on_the_quick_family(name: str) -> N
 
 def test_every_law_has_a_recorded_verdict() -> None:
     assert set(verified.STRONG) == {law.name for law in LAWS}
+
+
+def test_a_richer_tier_checks_the_smaller_tiers_instances_first() -> None:
+    from robotschemas.algebra.checker import _instantiations
+
+    roles = {"A": ("plain", "r", "r"), "B": ("plain", "r", "r"), "C": ("plain", "r", "r")}
+    quick, q_ends = _instantiations(roles, "quick", 40, 0)
+    full, f_ends = _instantiations(roles, "full", 40, 0)
+    assert q_ends == {"quick": 40} and f_ends == {"quick": 40, "full": 80}
+    assert full[:40] == quick
+    assert len({tuple(sorted(c.items())) for c in full}) == 80  # no instance twice
+
+
+def test_the_quick_tier_refutes_distribution_of_async_over_networks() -> None:
+    from robotschemas.algebra.runner import Settings, check_laws
+
+    settings = Settings(tier="quick", equivalences=("strong",))
+    [r] = check_laws([find_law("dist-::-over-net")], settings)
+    v = r.verdicts["strong"]
+    assert v.verdict == "differ", v
+    cx = v.counterexample
+    assert cx is not None
+    assert cx["instance"] == {"A": "RAN ; OUT[a, 1]", "B": "ABORT", "C": "ABORT"}
+    prog = "port a, ai, b, bi, c, ci\n"
+    left, right = explore_term(prog, cx["lhs"]).lts, explore_term(prog, cx["rhs"]).lts
+    assert min(left.num_states, right.num_states) <= 6
+    from robotschemas.equivalence import compare
+
+    w = compare(left, right, "strong").witness
+    assert w is not None and replay(w, left, right)
+
+
+def test_the_full_tier_keeps_what_the_quick_tier_decided() -> None:
+    from robotschemas.algebra.runner import Settings, check_laws
+
+    laws = [find_law(n) for n in ("seq-comm-:", "net-comm", "eq28")]
+    quick = check_laws(laws, Settings(tier="quick", limit=6, equivalences=("strong",)))
+    full = check_laws(laws, Settings(tier="full", limit=6, equivalences=("strong",)))
+    for q, f in zip(quick, full, strict=True):
+        assert f.tiers["quick"]["strong"] == q.verdicts["strong"].verdict
+        if q.verdicts["strong"].verdict == "differ":
+            assert f.verdicts["strong"].counterexample == q.verdicts["strong"].counterexample
+    assert full[1].verdicts["strong"].instances == 12  # 6 of quick, 6 of its own
+
+
+def test_parallel_checking_gives_the_serial_results_as_they_come() -> None:
+    from robotschemas.algebra.runner import Settings, check_laws
+
+    laws = [find_law(n) for n in ("net-comm", "seq-comm-;", "bi-idem", "eq28")]
+    settings = Settings(tier="quick", limit=5)
+    seen: list[tuple[str, int, int]] = []
+    parallel = check_laws(laws, settings, jobs=2,
+                          on_result=lambda r, p: seen.append((r.law.name, p.done, p.total)))
+    serial = check_laws(laws, settings)
+    assert [r.law.name for r in parallel] == [law.name for law in laws]
+    assert [r.to_json() for r in parallel] == [r.to_json() for r in serial]
+    assert sorted(n for n, _, _ in seen) == sorted(law.name for law in laws)
+    assert [d for _, d, _ in seen] == [1, 2, 3, 4] and {t for _, _, t in seen} == {4}

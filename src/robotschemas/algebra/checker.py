@@ -40,7 +40,7 @@ from ..semantics.explore import Exploration, explore
 from ..syntax import ast as A
 from ..syntax.parser import parse_program, parse_term
 from ..syntax.printer import format_expr, format_term
-from .family import FAMILY_PROGRAM, instantiate_member, members
+from .family import FAMILY_PROGRAM, TIERS, instantiate_member, members
 from .laws import LAWS, METAVARIABLES, Law, find_law
 from .patterns import map_term
 
@@ -71,6 +71,9 @@ class LawResult:
     law: Law
     verdicts: dict[str, Verdict] = field(default_factory=dict)
     timed: bool = True
+    #: the verdict of each smaller tier (its instances are checked first), by equivalence
+    tiers: dict[str, dict[str, str]] = field(default_factory=dict)
+    seconds: float = 0.0
 
     def confirmed(self, equivalence: str) -> bool | None:
         """Whether the semantics confirms the paper's claim (None: inconclusive)."""
@@ -115,23 +118,36 @@ def _instantiate(pattern: A.Term, choice: dict[str, str],
     return map_term(pattern, fill)
 
 
-def _instantiations(roles: dict[str, tuple[str, str, str]], tier: str, limit: int,
-                    seed: int) -> list[dict[str, str]]:
+def _tier_combos(roles: dict[str, tuple[str, str, str]], tier: str, limit: int, seed: int,
+                 skip: set[tuple[str, ...]]) -> list[tuple[str, ...]]:
+    """The tier's own combinations (those not in ``skip``), sampled down to ``limit``,
+    smallest first."""
     names = sorted(roles)
     pools = [members(roles[n][0], tier) for n in names]
-    total = 1
-    for p in pools:
-        total *= len(p)
-    if total <= limit:
-        combos = list(itertools.product(*pools))
-    else:
-        rng = random.Random(seed)
-        chosen: set[tuple[str, ...]] = set()
-        while len(chosen) < limit:
-            chosen.add(tuple(rng.choice(p) for p in pools))
-        combos = sorted(chosen, key=lambda c: (sum(len(x) for x in c), c))
+    combos = [c for c in itertools.product(*pools) if c not in skip]
+    if len(combos) > limit:
+        combos = random.Random(seed).sample(combos, limit)
     combos.sort(key=lambda c: (sum(len(x) for x in c), c))
-    return [dict(zip(names, c, strict=True)) for c in combos]
+    return combos
+
+
+def _instantiations(roles: dict[str, tuple[str, str, str]], tier: str, limit: int,
+                    seed: int) -> tuple[list[dict[str, str]], dict[str, int]]:
+    """The instances of ``tier`` in order, and where each tier's instances end.
+
+    A richer tier checks the instances of every smaller tier first, in the same order,
+    then up to ``limit`` of its own: so it finds every counterexample that a smaller
+    tier finds (within the time budget).
+    """
+    names = sorted(roles)
+    combos: list[tuple[str, ...]] = []
+    ends: dict[str, int] = {}
+    for name in TIERS:
+        combos += _tier_combos(roles, name, limit, seed, set(combos))
+        ends[name] = len(combos)
+        if name == tier:
+            break
+    return [dict(zip(names, c, strict=True)) for c in combos], ends
 
 
 class _Explorer:
@@ -178,12 +194,19 @@ def check_law(law: Law, equivalences: Sequence[str] = EQUIVALENCE_ORDER, *,
     order = [e for e in EQUIVALENCE_ORDER if e in equivalences]
     verdicts = {e: Verdict(e, "equal") for e in order}
     found = {e: False for e in order}
-    todo = _instantiations(roles, tier, limit, seed) if roles else [{}]
+    todo, ends = _instantiations(roles, tier, limit, seed) if roles else ([{}], {tier: 1})
+    marks = {end: name for name, end in ends.items() if name != tier}
+    tiers: dict[str, dict[str, str]] = {}
     began = time.perf_counter()
     unchecked = 0
     for k, choice in enumerate(todo):
+        if k in marks:
+            tiers[marks[k]] = _so_far(verdicts, found, 0)
         if time.perf_counter() - began > budget:  # say so rather than run for ever
             unchecked = len(todo) - k
+            for name, end in ends.items():
+                if name != tier and end > k:
+                    tiers[name] = _so_far(verdicts, found, end - k)
             break
         if progress is not None:
             progress(law.name, k, len(todo))
@@ -229,6 +252,9 @@ def check_law(law: Law, equivalences: Sequence[str] = EQUIVALENCE_ORDER, *,
                 "explanation": w.explanation,
             }
         if all(found.values()):
+            for name, end in ends.items():  # a counterexample of a smaller tier
+                if name != tier and end > k:
+                    tiers[name] = _so_far(verdicts, found, 0)
             break
     for e, v in verdicts.items():
         v.unchecked = unchecked
@@ -236,7 +262,20 @@ def check_law(law: Law, equivalences: Sequence[str] = EQUIVALENCE_ORDER, *,
             v.verdict = "inconclusive"
         if v.instances == 0 and not found[e]:
             v.verdict = "inconclusive"
-    return LawResult(law, verdicts, timed)
+    return LawResult(law, verdicts, timed, tiers, time.perf_counter() - began)
+
+
+def _so_far(verdicts: dict[str, Verdict], found: dict[str, bool], left: int) -> dict[str, str]:
+    """Each equivalence's verdict if checking stopped here with ``left`` unchecked."""
+    out = {}
+    for e, v in verdicts.items():
+        if found[e]:
+            out[e] = "differ"
+        elif v.inconclusive or left or v.instances == 0:
+            out[e] = "inconclusive"
+        else:
+            out[e] = "equal"
+    return out
 
 
 def check_all(laws: Sequence[Law] = LAWS, **options: Any) -> list[LawResult]:

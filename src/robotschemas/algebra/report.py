@@ -17,8 +17,10 @@ from collections.abc import Sequence
 from typing import Any
 
 from .checker import EQUIVALENCE_ORDER, LawResult
+from .runner import Settings
 
-__all__ = ["markdown", "summary_counts", "to_json", "verdict_word", "write_verified"]
+__all__ = ["counts_sentence", "markdown", "summary_counts", "to_json", "verdict_word",
+           "write_verified"]
 
 
 def verdict_word(r: LawResult, equivalence: str) -> str:
@@ -37,13 +39,26 @@ def _mark(r: LawResult, equivalence: str) -> str:
     return {True: "agrees", False: "DISAGREES", None: "?"}[c]
 
 
-def summary_counts(results: Sequence[LawResult], equivalence: str = "strong"
-                   ) -> dict[str, int]:
+def summary_counts(results: Sequence[LawResult], equivalence: str = "strong",
+                   tier: str | None = None) -> dict[str, int]:
+    """How many laws agree with the paper, disagree, are inconclusive; with ``tier``,
+    as the instances of that smaller tier (checked first) decided them."""
     out = {"agrees": 0, "disagrees": 0, "inconclusive": 0}
     for r in results:
-        c = r.confirmed(equivalence)
+        if tier is None or tier not in r.tiers:
+            c = r.confirmed(equivalence)
+        else:
+            v = r.tiers[tier][equivalence]
+            c = None if v == "inconclusive" else (v == "equal") == (r.law.claim == "equal")
         out["agrees" if c else ("disagrees" if c is False else "inconclusive")] += 1
     return out
+
+
+def counts_sentence(results: Sequence[LawResult], equivalence: str = "strong",
+                    tier: str | None = None) -> str:
+    c = summary_counts(results, equivalence, tier)
+    return (f"{c['agrees']} claims agree with the semantics, {c['disagrees']} disagree, "
+            f"{c['inconclusive']} are inconclusive")
 
 
 def to_json(results: Sequence[LawResult]) -> dict[str, Any]:
@@ -52,7 +67,8 @@ def to_json(results: Sequence[LawResult]) -> dict[str, Any]:
                         if results and e in results[0].verdicts}}
 
 
-def markdown(results: Sequence[LawResult], command: str = "rs laws --markdown") -> str:
+def markdown(results: Sequence[LawResult], command: str = "rs laws --markdown",
+             settings: Settings | None = None) -> str:
     """docs/laws.md: the paper's claim beside what the semantics shows."""
     eqs = [e for e in EQUIVALENCE_ORDER if results and e in results[0].verdicts]
     timed = results[0].timed if results else True
@@ -73,10 +89,18 @@ def markdown(results: Sequence[LawResult], command: str = "rs laws --markdown") 
         "hold; a \"No\" entry or an inequality must fail).",
         "",
     ]
-    counts = summary_counts(results)
-    lines.append(f"Under strong bisimilarity: {counts['agrees']} claims agree with the "
-                 f"semantics, {counts['disagrees']} disagree, {counts['inconclusive']} are "
-                 "inconclusive.")
+    if settings is not None:
+        lines += [f"Settings: {settings.describe()} (`{settings.command()}`). A richer tier "
+                  "checks the instances of the smaller tiers first, so it finds every "
+                  "counterexample they find (within the time per law), then its own; "
+                  "a law runs out of time on a loaded machine sooner, so an *inconclusive* "
+                  "may depend on the machine, a *holds* or *fails* does not.", ""]
+    lines.append(f"Under strong bisimilarity: {counts_sentence(results)}.")
+    smaller = [t for t in ("quick",) if results and all(t in r.tiers for r in results)]
+    for t in smaller:
+        decided = counts_sentence(results, "strong", t)
+        lines.append(f"The instances of the {t} tier alone (checked first; what `rs laws "
+                     f"--tier {t}` and `make demo` run) decide: {decided}.")
     lines.append("")
     head = "| law | where | property | equation | paper | " + " | ".join(eqs) + " | agrees |"
     lines += [head, "|" + "---|" * (5 + len(eqs) + 1)]

@@ -193,11 +193,11 @@ def _order_steps(t: A.Term) -> Iterator[tuple[str, str, A.Term]]:
             yield idem, (f"a repeated operand of '{t.op}' dropped (with {comm} and {assoc})"
                          ), _nest_right(unique, t.op)
             return
-        ordered = _nest_right(sorted(operands, key=format_term), t.op)
-        if ordered != t:
+        chain = _nest_right(sorted(operands, key=format_term), t.op)
+        if chain != t:
             yield comm, (f"operands of '{t.op}' in a normal order (with {assoc})"
                          if len(operands) > 2 else f"operands of '{t.op}' in a normal order"
-                         ), ordered
+                         ), chain
     elif format_term(t.right) < format_term(t.left):
         yield comm, f"operands of '{t.op}' in a normal order", A.Compose(t.op, t.right, t.left)
 

@@ -5,11 +5,17 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Iterator
-from contextlib import contextmanager
 from typing import Any
 
-from .common import CommandError, add_importer_options, emit_json, importer_options, load
+from .common import (
+    CommandError,
+    add_importer_options,
+    at_least_one,
+    emit_json,
+    importer_options,
+    load,
+    positive,
+)
 
 __all__ = ["register"]
 
@@ -22,15 +28,18 @@ def register(sub: Any) -> None:
     p.add_argument("--only", nargs="+", metavar="LAW", help="check only these laws")
     p.add_argument("--tier", choices=("quick", "full"), default="full",
                    help="the instantiation family (default full)")
-    p.add_argument("--limit", type=int, default=120, metavar="N",
-                   help="instances per law at most (a seeded sample beyond; default 120)")
+    p.add_argument("--limit", type=at_least_one, default=120, metavar="N",
+                   help="instances of each tier's own at most (a seeded sample beyond; "
+                   "default 120); a tier checks the smaller tiers' instances first")
     p.add_argument("--equiv", nargs="+", choices=("strong", "branching", "trace"),
                    default=["strong", "branching", "trace"])
     p.add_argument("--untimed", action="store_true", help="explore without tick")
-    p.add_argument("--max-states", type=int, default=3_000, metavar="N",
+    p.add_argument("--max-states", type=at_least_one, default=3_000, metavar="N",
                    help="exploration bound per instance (default 3000)")
-    p.add_argument("--budget", type=float, default=60.0, metavar="SECONDS",
+    p.add_argument("--budget", type=positive, default=60.0, metavar="SECONDS",
                    help="time per law before the rest is reported unchecked (default 60)")
+    p.add_argument("--jobs", type=at_least_one, default=None, metavar="N",
+                   help="check laws in N processes at once (default: one per core)")
     p.add_argument("--update", action="store_true",
                    help="also write docs/laws.md and the rewriter's verified laws")
     p.set_defaults(handler=cmd_laws)
@@ -46,80 +55,90 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=cmd_simplify)
 
 
-@contextmanager
-def _progress(enabled: bool) -> Iterator[Any]:
-    if not enabled or not sys.stderr.isatty():
-        yield None
-        return
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
-
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                  console=Console(stderr=True), transient=True) as bar:
-        task = bar.add_task("laws", total=None)
-
-        def update(name: str, k: int, n: int) -> None:
-            bar.update(task, description=f"checking {name}", completed=k, total=n)
-
-        yield update
+def _duration(seconds: float) -> str:
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    return f"{seconds / 60:.0f} min"
 
 
 def cmd_laws(args: argparse.Namespace) -> int:
-    from ..algebra.checker import check_law
     from ..algebra.laws import LAWS, find_law
-    from ..algebra.report import markdown, summary_counts, to_json, verdict_word, write_verified
+    from ..algebra.report import counts_sentence, markdown, to_json, verdict_word
+    from ..algebra.runner import Interrupted, Settings, available_cores, check_laws
 
     try:
         laws = [find_law(n) for n in args.only] if args.only else list(LAWS)
     except KeyError as e:
         known = ", ".join(law.name for law in LAWS)
         raise CommandError(f"rs: error: {e.args[0]} (known laws: {known})") from None
-    from ..algebra.checker import _Explorer
+    if args.update and args.only:
+        raise CommandError("rs: error: --update needs every law (drop --only)")
+    settings = Settings(tier=args.tier, equivalences=tuple(args.equiv),
+                        timed=not args.untimed, max_states=args.max_states,
+                        limit=args.limit, budget=args.budget)
+    jobs = min(args.jobs or available_cores(), len(laws))
+    sys.stderr.write(f"rs laws: checking {len(laws)} laws ({settings.describe()}) in "
+                     f"{jobs} process{'es' if jobs > 1 else ''}\n")
 
-    explorer = _Explorer(not args.untimed, args.max_states)
-    results = []
-    with _progress(not (args.json or args.markdown)) as progress:
-        for law in laws:
-            results.append(check_law(
-                law, tuple(args.equiv), tier=args.tier, timed=not args.untimed,
-                max_states=args.max_states, limit=args.limit, budget=args.budget,
-                progress=progress, explorer=explorer))
+    def said(r: Any, p: Any) -> None:
+        verdicts = ", ".join(f"{e} {verdict_word(r, e)}" for e in settings.equivalences)
+        agree = {True: "agrees", False: "DISAGREES", None: "?"}[
+            r.confirmed(settings.equivalences[0])]
+        rest = "" if p.done == p.total else f"; about {_duration(p.remaining)} left"
+        sys.stderr.write(f"  [{p.done}/{p.total}] {r.law.name}: {verdicts} ({agree}; "
+                         f"{r.seconds:.1f} s{rest})\n")
+        sys.stderr.flush()
+
+    try:
+        results = check_laws(laws, settings, jobs=jobs, on_result=said)
+    except Interrupted as stop:
+        if stop.results:
+            _table(stop.results, settings)
+        sys.stderr.write(f"rs: interrupted after {len(stop.results)} of {len(laws)} laws "
+                         "(the table shows those)\n")
+        return 130
     if args.update:
-        if args.only:
-            raise CommandError("rs: error: --update needs every law (drop --only)")
+        from ..algebra.report import write_verified
+
         here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
         write_verified(results, os.path.join(here, "algebra", "verified.py"))
         docs = os.path.join(os.getcwd(), "docs")
         if os.path.isdir(docs):
             with open(os.path.join(docs, "laws.md"), "w", encoding="utf-8") as f:
-                f.write(markdown(results, "rs laws --update"))
+                f.write(markdown(results, "rs laws --update", settings))
     if args.json:
-        emit_json(to_json(results))
+        out = to_json(results)
+        out["settings"] = {"description": settings.describe(), "command": settings.command()}
+        emit_json(out)
         return 0
     if args.markdown:
-        sys.stdout.write(markdown(results))
+        sys.stdout.write(markdown(results, settings=settings))
         return 0
+    _table(results, settings)
+    first = settings.equivalences[0]
+    sys.stdout.write(f"{first}: {counts_sentence(results, first)} ({settings.describe()}; "
+                     "details: rs laws --markdown, or docs/laws.md)\n")
+    return 0
+
+
+def _table(results: list[Any], settings: Any) -> None:
     from rich.console import Console
     from rich.table import Table
 
+    from ..algebra.report import verdict_word
+
+    eqs = settings.equivalences
     table = Table(title="The paper's laws under the semantics", title_justify="left")
-    for col in ("law", "equation", "paper", *args.equiv, "agrees"):
+    for col in ("law", "equation", "paper", *eqs, "agrees"):
         table.add_column(col)
     for r in results:
-        agree = r.confirmed("strong") if "strong" in args.equiv else r.confirmed(
-            args.equiv[0])
+        agree = r.confirmed(eqs[0])
         style = {True: "green", False: "bold red", None: "yellow"}[agree]
         word = {True: "yes", False: "NO", None: "?"}[agree]
         table.add_row(r.law.name, f"{r.law.lhs} = {r.law.rhs}",
                       "=" if r.law.claim == "equal" else "No/≠",
-                      *(verdict_word(r, e) for e in args.equiv), f"[{style}]{word}[/]")
-    console = Console()
-    console.print(table)
-    counts = summary_counts(results, args.equiv[0])
-    console.print(f"{args.equiv[0]}: {counts['agrees']} agree with the paper, "
-                  f"{counts['disagrees']} disagree, {counts['inconclusive']} inconclusive "
-                  "(details: rs laws --markdown, or docs/laws.md)")
-    return 0
+                      *(verdict_word(r, e) for e in eqs), f"[{style}]{word}[/]")
+    Console(width=None if sys.stdout.isatty() else 200).print(table)
 
 
 def cmd_simplify(args: argparse.Namespace) -> int:
