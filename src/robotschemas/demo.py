@@ -4,8 +4,9 @@
 2. the examples made closed (``examples/closed.rs``) are explored and analysed, and one
    LTS is drawn;
 3. the plans of ``examples/robots`` run on the kernel in virtual time;
-4. the paper's algebraic laws are checked against the semantics (a quick pass), and one
-   claimed equation is shown to fail with a replayed witness, explained in words;
+4. the paper's algebraic laws are checked against the semantics (the quick tier, with
+   the settings of ``rs laws --tier quick``), and one claimed equation is shown to fail
+   with a replayed witness, explained in words;
 5. the behaviour trees of ``examples/bt`` (BehaviorTree.CPP XML) are imported,
    analysed, and run with Python leaves, one run drawn.
 
@@ -22,9 +23,9 @@ import time
 from rich.console import Console
 from rich.table import Table
 
-from .algebra.checker import _Explorer, check_law
 from .algebra.laws import LAWS
-from .algebra.report import summary_counts, verdict_word
+from .algebra.report import counts_sentence, verdict_word
+from .algebra.runner import Settings, available_cores, check_laws
 from .cli.syntax_cmds import definition_summary
 from .equivalence import compare
 from .loader import explore_definition, explore_term
@@ -126,12 +127,19 @@ def _ticks_before_writes(exp) -> set[int]:  # type: ignore[no-untyped-def]
 
 
 def algebra(console: Console) -> None:
-    console.rule("[bold]4. The paper's algebra, checked (quick pass; rs laws for the "
-                 "full family)")
+    settings = Settings(tier="quick")
+    console.rule(f"[bold]4. The paper's algebra, checked ({settings.command()}; rs laws "
+                 "for the full family)")
     began = time.perf_counter()
-    explorer = _Explorer(True, 2_000)
-    results = [check_law(law, ("strong",), tier="quick", limit=16, budget=4.0,
-                         explorer=explorer) for law in LAWS]
+    jobs = available_cores()
+    console.print(f"{len(LAWS)} laws, {settings.describe()}, in {jobs} processes ...")
+
+    def said(r, p) -> None:  # type: ignore[no-untyped-def]
+        if p.done % 10 == 0 and p.remaining is not None and p.done < p.total:
+            console.print(f"  {p.done}/{p.total} laws decided, about "
+                          f"{p.remaining:.0f} s left")
+
+    results = check_laws(LAWS, settings, jobs=jobs, on_result=said)
     table = Table()
     for col in ("law", "equation", "paper", "strong bisimilarity", "agrees"):
         table.add_column(col)
@@ -143,10 +151,9 @@ def algebra(console: Console) -> None:
                       verdict_word(r, "strong"),
                       f"[{style}]{ {True: 'yes', False: 'NO', None: '?'}[agree] }[/]")
     console.print(table)
-    c = summary_counts(results)
-    console.print(f"{c['agrees']} claims agree with the semantics, {c['disagrees']} do not, "
-                  f"{c['inconclusive']} inconclusive ({time.perf_counter() - began:.0f} s). "
-                  "docs/laws.md has every counterexample.")
+    console.print(f"Under strong bisimilarity: {counts_sentence(results)} "
+                  f"({settings.describe()}; {time.perf_counter() - began:.0f} s). "
+                  "docs/laws.md has every counterexample (and the full tier).")
     console.rule("[bold]One claimed equation that fails")
     program = "port a, b\n"
     left, right = "INF # NULL", "INF ## NULL ## INF"
