@@ -53,6 +53,9 @@ def register(sub: Any) -> None:
     p.add_argument("--aut", metavar="OUT", help="write the LTS in Aldebaran .aut format")
     p.add_argument("--dot", metavar="OUT", help="write the LTS as graphviz DOT text")
     p.add_argument("--svg", metavar="OUT", help="draw the LTS as SVG (needs graphviz)")
+    p.add_argument("--hide-tau", action="store_true",
+                   help="draw (--dot, --svg) the branching-minimised LTS: tau steps that "
+                   "change nothing observable are gone")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(handler=cmd_lts)
 
@@ -127,9 +130,14 @@ def cmd_lts(args: argparse.Namespace) -> int:
 
         write_aut(lts, args.aut)
     if args.dot or args.svg:
-        from ..viz.dot import lts_to_dot, render_svg
+        from ..viz.dot import large_picture_note, lts_to_dot, render_svg, without_tau
 
-        text = lts_to_dot(lts, args.name or "term", exp.describe)
+        drawn = without_tau(lts) if args.hide_tau else lts
+        note = large_picture_note(drawn, hide_tau_available=not args.hide_tau)
+        if note:
+            sys.stderr.write(f"rs: note: {note}\n")
+        text = lts_to_dot(drawn, args.name or "term",
+                          None if args.hide_tau else exp.describe)
         if args.dot:
             _write(args.dot, text)
         if args.svg:

@@ -24,7 +24,8 @@ from collections.abc import Callable
 from ..errors import RSError
 from ..semantics.lts import ABORT, LTS, OK
 
-__all__ = ["LARGE_PICTURE", "DotUnavailable", "large_picture_note", "lts_to_dot", "render_svg"]
+__all__ = ["LARGE_PICTURE", "DotUnavailable", "large_picture_note", "lts_to_dot", "render_svg",
+           "without_tau"]
 
 MAX_DRAWN_STATES = 2_000
 
@@ -107,3 +108,21 @@ def large_picture_note(lts: LTS, hide_tau_available: bool = False) -> str | None
     if hide_tau_available:
         return text + "; --hide-tau draws the branching-minimised LTS instead"
     return text
+
+
+def without_tau(lts: LTS) -> LTS:
+    """The branching-minimised ``lts``: what a picture with ``--hide-tau`` draws.
+
+    Inert ``tau`` steps (those that change nothing observable, statuses included) are
+    gone; the ``tau`` steps that remain decide something (a choice, an end).
+
+    >>> from ..semantics.lts import LTS, OK
+    >>> lts = LTS.from_edges(4, [(0, "tau", 1), (1, "tau", 2), (2, "a", 3)],
+    ...                      status=[0, 0, 0, OK])
+    >>> small = without_tau(lts)
+    >>> small.num_states, list(small.transitions())
+    (2, [(0, 'a', 1)])
+    """
+    from ..equivalence.minimize import minimize
+
+    return minimize(lts, "branching")

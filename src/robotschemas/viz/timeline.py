@@ -26,7 +26,7 @@ from typing import Any
 
 from ..errors import RSError
 
-__all__ = ["Bar", "Row", "draw_timeline", "port_signals", "timeline_rows"]
+__all__ = ["Bar", "Row", "draw_timeline", "place_labels", "port_signals", "timeline_rows"]
 
 COLOURS = {
     "ok": "#4caf50",
@@ -148,6 +148,37 @@ def timeline_rows(trace: Any) -> list[Row]:
     return ordered
 
 
+def place_labels(items: list[tuple[float, str]], units_per_char: float, levels: int = 2,
+                 gap_chars: float = 1.0) -> tuple[list[tuple[float, str, int]], int]:
+    """Give each label ``(t, text)`` a level so that labels on one level do not overlap.
+
+    A label starts at ``t`` and is ``len(text) * units_per_char`` wide; it takes the
+    lowest level where it starts after the previous label there ends (plus a gap).
+    Labels that fit on no level are left out: returns the placed labels
+    ``(t, text, level)`` and how many were left out.
+
+    Examples
+    --------
+    >>> placed, dropped = place_labels([(1.0, "q!1"), (1.0, "r!1"), (1.05, "s!0")], 0.1)
+    >>> placed, dropped
+    ([(1.0, 'q!1', 0), (1.0, 'r!1', 1)], 1)
+    >>> place_labels([(0.0, "a=1"), (5.0, "a=2")], 0.1)[0]
+    [(0.0, 'a=1', 0), (5.0, 'a=2', 0)]
+    """
+    ends = [float("-inf")] * levels
+    placed: list[tuple[float, str, int]] = []
+    dropped = 0
+    for t, text in sorted(items, key=lambda x: (x[0], x[1])):
+        for level in range(levels):
+            if t >= ends[level]:
+                ends[level] = t + (len(text) + gap_chars) * units_per_char
+                placed.append((t, text, level))
+                break
+        else:
+            dropped += 1
+    return placed, dropped
+
+
 def port_signals(trace: Any, min_points: int = 8, max_ports: int = 4
                  ) -> dict[str, list[tuple[float, float]]]:
     """Numeric values written on ports, per port name, for ports written often."""
@@ -205,6 +236,9 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
     y = 0.0
     ticks, labels = [], []
     longest = 11
+    # data units per character of a 6-point label, for placing labels apart
+    per_char = 0.046 * span * 1.04 / max(1.0, 0.72 * width)
+    dropped = 0
     reads_x: list[float] = []
     reads_y: list[float] = []
     writes_x: list[float] = []
@@ -235,11 +269,14 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
             reads_y += [mid] * len(bar.reads)
             writes_x += [t for t, _ in bar.writes]
             writes_y += [mid] * len(bar.writes)
-            marks = bar.reads + bar.writes
-            if 0 < len(marks) <= 6 and len(row.bars) <= 12:
-                for t, text in sorted(marks):
-                    ax.annotate(text, (t, mid), xytext=(2, 5), textcoords="offset points",
-                                fontsize=6, color="#263238")
+        for lane in range(row.lanes):  # labels of a lane: all its bars together
+            mid = row_top + 0.2 + lane * lane_h + lane_h / 2
+            marks = [m for bar in row.bars if bar.lane == lane for m in bar.reads + bar.writes]
+            placed, left_out = place_labels(marks, per_char)
+            dropped += left_out
+            for t, text, level in placed:
+                ax.annotate(text, (t, mid), xytext=(2, 4 + 7 * level),
+                            textcoords="offset points", fontsize=6, color="#263238")
         ticks.append(row_top + h / 2)
         labels.append("  " * min(row.depth, 6) + _clip(row.label))
         longest = max(longest, len(labels[-1]))
@@ -250,12 +287,13 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
             is_in = e["kind"] == "input"
             ax.plot([e["t"]], [mid], marker=">" if is_in else "<",
                     color="#1565c0" if is_in else "#6a1b9a", markersize=6, zorder=3)
-        if len(env) <= 40:
-            for e in env:
-                sign = "?" if e["kind"] == "input" else "!"
-                ax.annotate(f"{e['port']}{sign}{_show(e['value'])}", (e["t"], mid),
-                            xytext=(2, 6), textcoords="offset points", fontsize=6,
-                            rotation=30, color="#263238")
+        texts = [(float(e["t"]), f"{e['port']}{'?' if e['kind'] == 'input' else '!'}"
+                  f"{_show(e['value'])}") for e in env]
+        placed, left_out = place_labels(texts, per_char, levels=3)
+        dropped += left_out
+        for t, text, level in placed:
+            ax.annotate(text, (t, mid), xytext=(4, (4, 11, -11)[level]),
+                        textcoords="offset points", fontsize=6, color="#263238")
         ticks.append(mid)
         labels.append("environment")
         y += 1.2
@@ -282,6 +320,8 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
                         f"{header.get('clock', 'virtual')} time)")
     if hidden:
         heading += f"; {hidden} more rows not shown"
+    if dropped:
+        heading += f"; {dropped} labels left out where they would overlap"
     (fig.axes[0] if curves else ax).set_title(heading, fontsize=9)
     handles: list[Any] = [Patch(color=COLOURS[k], label=k)
                           for k in ("ok", "abort", "killed", "error", "stopped")]
