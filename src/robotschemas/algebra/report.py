@@ -112,7 +112,25 @@ def markdown(results: Sequence[LawResult], command: str = "rs laws --markdown",
         eq = f"`{law.lhs}` = `{law.rhs}`".replace("|", "\\|")
         lines.append(f"| {law.name} | {law.table} | {law.property} | {eq} | {claim} | "
                      f"{cells} | {agree} |")
-    lines += ["", "## Counterexamples", ""]
+    lines += [
+        "",
+        "## Using the laws that hold",
+        "",
+        "`rs simplify` rewrites a plan with the laws found to hold under strong "
+        "bisimilarity (the `holds` entries of the strong column), and checks every step "
+        "on the whole term. Commutative operators are rewritten modulo commutativity: "
+        "the components of a network or an assemblage and the operands of a `#` chain "
+        "(with `bi-assoc`) are put in a normal order (by their text), a repeated `#` "
+        "operand is dropped (`bi-idem`), and operands are swapped first when only the "
+        "swapped term fits a law, so `INF # Timeout[10]` and `Timeout[10] # INF` both "
+        "become `Timeout[10]`. `rs equal --algebraic` compares the normal forms of two "
+        "plans: exit 0 when they are the same (equal), exit 3 when they differ (*not "
+        "decided*: the laws used are not complete, so different normal forms do not "
+        "mean different plans; `rs equal` without `--algebraic` decides).",
+        "",
+        "## Counterexamples",
+        "",
+    ]
     for r in results:
         v = r.verdicts.get("strong")
         if v is None or v.counterexample is None:
