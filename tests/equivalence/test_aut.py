@@ -201,3 +201,36 @@ def test_unwritable_labels() -> None:
         write_aut(LTS.from_edges(1, []), 42)  # type: ignore[arg-type]
     with pytest.raises(TypeError, match="path_or_file"):
         read_aut(42)
+
+
+def reference_text(lts: LTS) -> str:
+    """The .aut text written one line at a time (what the vectorised writer must give)."""
+    ended = [s for s in range(lts.num_states) if lts.status[s] != 0]
+    lines = [f"des ({lts.initial}, {lts.num_transitions + len(ended)}, {lts.num_states})"]
+    lines += [f'({s},"{a}",{t})' for s, a, t in lts.transitions()]
+    lines += [f'({s},"{"ok" if lts.status[s] == OK else "abort"}",{s})' for s in ended]
+    return "\n".join(lines) + "\n"
+
+
+@settings(max_examples=80, deadline=None)
+@given(ltss(max_states=30, max_transitions=60, labels=LABELS, quiet_ends=True),
+       st.sampled_from([1, 2, 7, 1 << 16]))
+def test_the_vectorised_writer_writes_what_the_line_writer_would(lts: LTS, chunk: int) -> None:
+    from robotschemas.equivalence import _aut_write
+
+    with pytest.MonkeyPatch.context() as m:
+        m.setattr(_aut_write, "CHUNK", chunk)
+        text, raw = io.StringIO(), io.BytesIO()
+        write_aut(lts, text)
+        write_aut(lts, raw)
+    assert text.getvalue() == reference_text(lts) == raw.getvalue().decode()
+
+
+def test_big_state_numbers_are_written_in_full() -> None:
+    from robotschemas.equivalence._aut_write import aut_chunks
+
+    big = 10**12 + 7
+    text = b"".join(aut_chunks(0, big + 1, np.array([big, 9, 10, 0]), np.array([0, 0, 0, 0]),
+                               np.array([0, 99, 100, 10**17]), ["x"])).decode()
+    assert text.splitlines() == [f"des (0, 4, {big + 1})", f'({big},"x",0)', '(9,"x",99)',
+                                 '(10,"x",100)', f'(0,"x",{10**17})']

@@ -31,6 +31,7 @@ des (0, 2, 2)
 
 from __future__ import annotations
 
+import io
 import os
 from typing import IO, Any
 
@@ -43,6 +44,7 @@ from robotschemas.equivalence._aut_lines import (
     check_state_count,
     parse_header,
 )
+from robotschemas.equivalence._aut_write import aut_chunks
 from robotschemas.equivalence._common import check_lts
 from robotschemas.semantics.lts import LTS, RUNNING
 
@@ -67,25 +69,20 @@ def write_aut(lts: LTS, path_or_file: str | os.PathLike[str] | IO[str]) -> None:
         if text in RESERVED:
             raise ValueError(f"lts label {text!r} is reserved for end statuses in .aut files")
     ended = np.flatnonzero(lts.status != RUNNING)
-    head = f"des ({lts.initial}, {lts.num_transitions + len(ended)}, {lts.num_states})\n"
-    quoted = [f'"{a}"' for a in lts.labels] + ['"ok"', '"abort"']
+    labels = (*lts.labels, "ok", "abort")
     src = np.concatenate([lts.src, ended]).astype(np.int64)
     lab = np.concatenate([lts.lab, len(lts.labels) - 1 + lts.status[ended]]).astype(np.int64)
     dst = np.concatenate([lts.dst, ended]).astype(np.int64)
-    chunks = [head]
-    step = 1 << 16
-    for lo in range(0, src.shape[0], step):
-        hi = lo + step
-        chunks.append("".join(
-            f"({s},{quoted[a]},{t})\n"
-            for s, a, t in zip(src[lo:hi].tolist(), lab[lo:hi].tolist(), dst[lo:hi].tolist(),
-                               strict=True)))
-    text = "".join(chunks)
+    chunks = aut_chunks(lts.initial, lts.num_states, src, lab, dst, labels)
     if isinstance(path_or_file, str | os.PathLike):
-        with open(path_or_file, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        with open(path_or_file, "wb") as fh:
+            for chunk in chunks:
+                fh.write(chunk)
     elif hasattr(path_or_file, "write"):
-        path_or_file.write(text)
+        binary = isinstance(path_or_file, io.BufferedIOBase | io.RawIOBase) or \
+            "b" in getattr(path_or_file, "mode", "")
+        for chunk in chunks:
+            path_or_file.write(chunk if binary else chunk.decode("utf-8"))  # type: ignore[arg-type]
     else:
         raise TypeError(
             f"path_or_file must be a path or a text file, not {type(path_or_file).__name__}"
