@@ -24,7 +24,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["file_2m", "file_180k", "process", "read_figures", "worker"]
+__all__ = ["MCRL2_PROCESS", "file_2m", "file_180k", "file_generated", "process", "read_figures",
+           "worker"]
 
 WORKER = "--process-worker"
 
@@ -57,6 +58,32 @@ def file_2m(folder: Path, n: int = 710_000) -> Path:
     path = folder / f"random-{n}.aut"
     if not path.exists():
         write_aut(random_lts(n, 2024), path)
+    return path
+
+
+#: mCRL2's ltsconvert on this machine, whole process, medians of 3 (the issue's figures;
+#: mCRL2 cannot be installed here): (equivalence, kind, states) -> seconds
+MCRL2_PROCESS = {
+    ("strong", "random", 100_000): 0.85,
+    ("strong", "blown-up", 100_000): 0.35,
+    ("strong", "random", 1_000_000): 10.9,
+    ("strong", "blown-up", 1_000_000): 5.8,
+    ("branching", "random", 1_000_000): 12.5,
+}
+
+
+def file_generated(folder: Path, kind: str, n: int) -> Path:
+    """The benchmark's seeded random or blown-up LTS of about ``n`` states, as .aut."""
+    try:
+        from bench._lts_gen import blown_up_lts, random_lts
+    except ImportError:
+        from _lts_gen import blown_up_lts, random_lts  # type: ignore[no-redef]
+    from robotschemas.equivalence import write_aut
+
+    path = folder / f"{kind}-{n}.aut"
+    if not path.exists():
+        lts = random_lts(n, 2024) if kind == "random" else blown_up_lts(n, 2025)[0]
+        write_aut(lts, path)
     return path
 
 

@@ -228,6 +228,49 @@ def _process_section(args: argparse.Namespace, repeat: int,
             targets.append((f"branching rs minimize within {TARGET_BRANCHING_MB_PER_M:g} MB "
                             f"per million transitions (measured {per:.0f} MB)",
                             per <= TARGET_BRANCHING_MB_PER_M))
+        targets += _mcrl2_section(folder, args, repeat)
+    return targets
+
+
+def _mcrl2_section(folder: Path, args: argparse.Namespace,
+                   repeat: int) -> list[tuple[str, bool | None]]:
+    """rs minimize IN.aut --aut OUT.aut (as ltsconvert reads and writes) against mCRL2."""
+    targets: list[tuple[str, bool | None]] = []
+    sizes = [n for n in (100_000, 1_000_000) if n <= args.process_max]
+    print(f"\nrs minimize IN.aut --aut OUT.aut as a whole process, median of {repeat}, "
+          "beside mCRL2's ltsconvert (the issue's figures for this machine, not measured "
+          "here):", flush=True)
+    print(f"  {'equivalence':>11} {'kind':>9} {'states':>8} {'trans':>8} {'blocks':>8} "
+          f"{'default':>9} {'O(m log n)':>11} {'mCRL2':>7}  ratio (ours / mCRL2)")
+    for (eq, kind, n), theirs in _mp.MCRL2_PROCESS.items():
+        if n not in sizes:
+            continue
+        path = _mp.file_generated(folder, kind, n)
+        out = str(folder / "out.aut")
+        base = ["minimize", str(path), "--equiv", eq, "--aut", out, "--json"]
+        ours = _mp.process(base, repeat)
+        good = "hopcroft" if eq == "strong" else "groote-wijs"
+        bound = None
+        if eq == "strong" or n <= args.gw_max:
+            bound = _mp.process([*base[:-1], "--method", good, "--json"],
+                                repeat if n <= 100_000 else 1)
+        if ours is None:
+            print(f"  {eq:>11} {kind:>9} {n:>8}  failed")
+            continue
+        o = ours["output"]
+        cell = f"{bound['seconds']:10.2f}s" if bound else f"{'-':>11}"
+        print(f"  {eq:>11} {kind:>9} {o['states']:>8} {o['transitions']:>8} "
+              f"{o['blocks']:>8} {ours['seconds']:8.2f}s {cell} {theirs:6.2f}s  "
+              f"{ours['seconds'] / theirs:.2f}" + (
+                  f" (O(m log n): {bound['seconds'] / theirs:.2f})" if bound else ""),
+              flush=True)
+        targets.append((f"{eq} {kind} {n}: rs minimize at or ahead of mCRL2's "
+                        f"{theirs:g} s (measured {ours['seconds']:.2f} s)",
+                        ours["seconds"] <= theirs))
+        if bound is not None:
+            targets.append((f"{eq} {kind} {n}: {good} at or ahead of mCRL2's {theirs:g} s "
+                            f"(measured {bound['seconds']:.2f} s)",
+                            bound["seconds"] <= theirs))
     return targets
 
 
@@ -247,6 +290,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--read-states", type=float, default=710_000,
                     help="states of the random LTS whose .aut file is read (710000: 2 M "
                     "transitions)")
+    ap.add_argument("--process-max", type=float, default=1e6,
+                    help="largest LTS of the comparison with mCRL2's figures")
+    ap.add_argument("--gw-max", type=float, default=1e5,
+                    help="largest LTS that groote-wijs runs on as a whole process")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     ap.add_argument(_mp.WORKER, dest="process_worker", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)

@@ -108,7 +108,7 @@ def test_laws_say_each_verdict_as_it_comes_and_the_settings(
     assert code == 0
     lines = err.splitlines()
     assert lines[0] == ("rs laws: checking 2 laws (tier quick, strong/branching/trace, timed, "
-                        "at most 4 instances per tier, 3000 states per side, 60 s per law) "
+                        "at most 4 instances per tier, 3000 states per side, 60 CPU s per law) "
                         "in 2 processes")
     assert sorted(line.split("] ")[1].split(":")[0] for line in lines[1:]) == [
         "net-comm", "seq-comm-;"]

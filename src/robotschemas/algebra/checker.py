@@ -197,12 +197,13 @@ def check_law(law: Law, equivalences: Sequence[str] = EQUIVALENCE_ORDER, *,
     todo, ends = _instantiations(roles, tier, limit, seed) if roles else ([{}], {tier: 1})
     marks = {end: name for name, end in ends.items() if name != tier}
     tiers: dict[str, dict[str, str]] = {}
-    began = time.perf_counter()
+    began = time.process_time()  # CPU time: the budget does not shrink on a loaded machine
+    wall = time.perf_counter()
     unchecked = 0
     for k, choice in enumerate(todo):
         if k in marks:
             tiers[marks[k]] = _so_far(verdicts, found, 0)
-        if time.perf_counter() - began > budget:  # say so rather than run for ever
+        if time.process_time() - began > budget:  # say so rather than run for ever
             unchecked = len(todo) - k
             for name, end in ends.items():
                 if name != tier and end > k:
@@ -262,7 +263,7 @@ def check_law(law: Law, equivalences: Sequence[str] = EQUIVALENCE_ORDER, *,
             v.verdict = "inconclusive"
         if v.instances == 0 and not found[e]:
             v.verdict = "inconclusive"
-    return LawResult(law, verdicts, timed, tiers, time.perf_counter() - began)
+    return LawResult(law, verdicts, timed, tiers, time.perf_counter() - wall)
 
 
 def _so_far(verdicts: dict[str, Verdict], found: dict[str, bool], left: int) -> dict[str, str]:

@@ -93,8 +93,8 @@ def markdown(results: Sequence[LawResult], command: str = "rs laws --markdown",
         lines += [f"Settings: {settings.describe()} (`{settings.command()}`). A richer tier "
                   "checks the instances of the smaller tiers first, so it finds every "
                   "counterexample they find (within the time per law), then its own; "
-                  "a law runs out of time on a loaded machine sooner, so an *inconclusive* "
-                  "may depend on the machine, a *holds* or *fails* does not.", ""]
+                  "the time per law is CPU time of the process that checks it, so other work "
+                  "on the machine does not shorten it (a slower CPU does).", ""]
     lines.append(f"Under strong bisimilarity: {counts_sentence(results)}.")
     smaller = [t for t in ("quick",) if results and all(t in r.tiers for r in results)]
     for t in smaller:

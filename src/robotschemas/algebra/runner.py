@@ -13,7 +13,7 @@ Examples
 >>> from .laws import find_law
 >>> settings = Settings(tier="quick", equivalences=("strong",), limit=4)
 >>> settings.describe()
-'tier quick, strong, timed, at most 4 instances per tier, 3000 states per side, 60 s per law'
+'tier quick, strong, timed, at most 4 instances per tier, 3000 states per side, 60 CPU s per law'
 >>> [r.verdicts["strong"].verdict for r in check_laws([find_law("net-comm")], settings)]
 ['equal']
 """
@@ -48,7 +48,7 @@ class Settings:
     def describe(self) -> str:
         return (f"tier {self.tier}, {'/'.join(self.equivalences)}, "
                 f"{'timed' if self.timed else 'untimed'}, at most {self.limit} instances "
-                f"per tier, {self.max_states} states per side, {self.budget:g} s per law")
+                f"per tier, {self.max_states} states per side, {self.budget:g} CPU s per law")
 
     def command(self) -> str:
         """The ``rs laws`` options that give these settings."""

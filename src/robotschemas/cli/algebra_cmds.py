@@ -37,7 +37,7 @@ def register(sub: Any) -> None:
     p.add_argument("--max-states", type=at_least_one, default=3_000, metavar="N",
                    help="exploration bound per instance (default 3000)")
     p.add_argument("--budget", type=positive, default=60.0, metavar="SECONDS",
-                   help="time per law before the rest is reported unchecked (default 60)")
+                   help="CPU time per law before the rest is reported unchecked (default 60)")
     p.add_argument("--jobs", type=at_least_one, default=None, metavar="N",
                    help="check laws in N processes at once (default: one per core)")
     p.add_argument("--update", action="store_true",
