@@ -9,9 +9,9 @@ Inputs (seeded, see ``bench/_lts_gen.py``), at 10^4, 10^5 and 10^6 states:
   equal that of the small LTS, which is checked.
 
 Measured, each run in a fresh worker subprocess: ``minimize(lts)`` with the default
-method (numpy signature refinement), with ``method="hopcroft"`` (batched Paige–Tarjan
-over numpy: O(m log n) gathered work) and with ``method="paige-tarjan"`` (pure-Python
-Paige–Tarjan, O(m log n)), and bispy's Paige–Tarjan (PyPI ``bispy``, installed into
+method (``hopcroft``: batched Paige–Tarjan over numpy, O(m log n) gathered work), with
+``method="signature"`` (numpy signature refinement, the previous default) and with
+``method="paige-tarjan"`` (pure-Python Paige–Tarjan, O(m log n)), and bispy's Paige–Tarjan (PyPI ``bispy``, installed into
 this venv if missing) on the standard encoding of the LTS as an unlabelled graph: one
 extra node per transition, initial partition separating states by status and
 transition nodes by label; only blocks of original states are counted.  Times are the
@@ -21,7 +21,7 @@ runs ``--repeat`` times at 10^4, once at 10^5 (about 1.5 minutes each) and not a
 the LTS or bispy's networkx graph).  Memory is the peak RSS of the worker process
 (its ``getrusage(RUSAGE_SELF).ru_maxrss`` at exit: interpreter, numpy, the generated
 LTS and the algorithm) and, in brackets, the growth of that peak during the timed
-call.  The targets are checked for the default method and for ``hopcroft``.  Branching
+call.  The targets are checked for the default method and for ``signature``.  Branching
 minimisation is timed at 10^4 and 10^5 (no target), with the default method and with
 ``groote-wijs`` (O(m (log n + log |Act|)), pure Python; one run at 10^5).
 
@@ -282,7 +282,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--bispy-timeout", type=float, default=400.0, help="seconds per bispy run")
     ap.add_argument("--no-install", action="store_true", help="do not pip install bispy")
     ap.add_argument("--no-pt", action="store_true", help="skip the Paige-Tarjan runs")
-    ap.add_argument("--no-hopcroft", action="store_true", help="skip the hopcroft runs")
+    ap.add_argument("--no-hopcroft", action="store_true",
+                    help="skip the runs of the other numpy method (signature)")
     ap.add_argument("--quick", action="store_true", help="sizes 1e4 only, one run each")
     ap.add_argument("--process-only", action="store_true",
                     help="only the whole-process figures (rs minimize, reading .aut)")
@@ -320,7 +321,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     head = (
         f"{'size':>8} {'kind':>9} {'states':>8} {'trans':>8} {'blocks':>7}  "
-        f"{'default (signature)':>22}  {'hopcroft':>22}  {'paige-tarjan':>22}  "
+        f"{'default (hopcroft)':>22}  {'signature':>22}  {'paige-tarjan':>22}  "
         f"{'bispy':>22}  {'bispy/ours':>10}"
     )
     print(head)
@@ -335,7 +336,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{n:>8} {kind:>9}  default method failed")
                 checks.append((f"default method runs on {kind} {n}", False))
                 continue
-            hop = None if args.no_hopcroft else _run(kind, n, "strong:hopcroft", reps, 3600)
+            hop = None if args.no_hopcroft else _run(kind, n, "strong:signature", reps, 3600)
             pt = None if args.no_pt else _run(kind, n, "strong:paige-tarjan", reps, 3600)
             peer = None
             if bispy and n <= args.bispy_max:
@@ -351,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
             if hop is not None:
                 checks.append(
                     (
-                        f"hopcroft finds the same blocks ({kind} {n})",
+                        f"signature finds the same blocks ({kind} {n})",
                         hop["blocks"] == ours["blocks"],
                     )
                 )
@@ -411,9 +412,9 @@ def main(argv: list[str] | None = None) -> int:
     if 1_000_000 in sizes:
         for kind, limit in (("random", TARGET_RANDOM_1E6), ("blown-up", TARGET_BLOWN_1E6)):
             r = by.get((1_000_000, kind))
-            for name, col in (("default", 2), ("hopcroft", 3)):
+            for name, col in (("default", 2), ("signature", 3)):
                 got = r[col] if r is not None else None
-                if name == "hopcroft" and args.no_hopcroft:
+                if name == "signature" and args.no_hopcroft:
                     continue
                 targets.append(
                     (
@@ -425,7 +426,7 @@ def main(argv: list[str] | None = None) -> int:
     for (n, kind), (_, _, ours, hop, _, peer) in sorted(by.items()):
         if peer is None:
             continue
-        for name, got in (("default", ours), ("hopcroft", hop)):
+        for name, got in (("default", ours), ("signature", hop)):
             if got is None:
                 continue
             speedup = peer["seconds"] / got["seconds"]

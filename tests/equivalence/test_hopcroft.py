@@ -14,7 +14,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robotschemas.equivalence import naive_strong, paige_tarjan, strong_signature
-from robotschemas.equivalence.hopcroft import strong_hopcroft, strong_hopcroft_stats
+from robotschemas.equivalence.hopcroft import (
+    HAND_OVER_ROUNDS,
+    strong_hopcroft,
+    strong_hopcroft_stats,
+)
 from robotschemas.semantics.lts import LTS, OK
 
 
@@ -138,10 +142,49 @@ def test_work_is_within_m_log_n(family: str, sizes: tuple[int, ...]) -> None:
         else:
             lts = chain(size)
         n, m = lts.num_states, lts.num_transitions
-        blocks, stats = strong_hopcroft_stats(lts)
+        blocks, stats = strong_hopcroft_stats(lts, hand_over=0)  # the batched part alone
         assert stats.restarts == 0
         assert stats.gathered_transitions <= m * math.log2(n + 2)
         assert stats.gathered_states <= n * math.log2(n + 2)
         assert stats.rounds <= int(blocks.max()) + 1
         if family == "chain":
             assert stats.rounds == n - 1
+
+
+@settings(max_examples=60, deadline=None)
+@given(ltss(max_states=12, max_transitions=30))
+def test_handing_over_to_paige_tarjan_gives_the_same_classes(lts: LTS) -> None:
+    blocks, stats = strong_hopcroft_stats(lts, hand_over=1)
+    assert blocks.tolist() == paige_tarjan(lts).tolist() == naive_strong(lts).tolist()
+    assert stats.handed_over == stats.rounds  # after its first round, if it had one
+
+
+def test_a_long_chain_is_handed_over_and_stays_cheap() -> None:
+    n = 20_000
+    lts = LTS(("a",), 0, np.zeros(n, dtype=np.int8), np.arange(n - 1),
+              np.zeros(n - 1, dtype=np.int64), np.arange(1, n))
+    blocks, stats = strong_hopcroft_stats(lts)
+    assert blocks.tolist() == list(range(n))
+    assert 0 < stats.handed_over == stats.rounds <= max(HAND_OVER_ROUNDS, 2 * n // 100) + 1
+    never, slow = strong_hopcroft_stats(lts, hand_over=0)
+    assert never.tolist() == blocks.tolist() and slow.handed_over == 0
+    assert slow.rounds == n - 1
+
+
+@settings(max_examples=40, deadline=None)
+@given(ltss(max_states=12, max_transitions=30), st.randoms(use_true_random=False))
+def test_refining_from_any_partition_between_status_and_bisimilarity(
+        lts: LTS, rnd: Any) -> None:
+    from robotschemas.equivalence._common import status_classes
+    from robotschemas.equivalence.partition import refine_from
+
+    exact = naive_strong(lts)
+    status = status_classes(lts, False)
+    # merge some classes of the same status: still coarser than bisimilarity
+    merged = {b: b for b in set(exact.tolist())}
+    for b in sorted(merged):
+        same = [c for c in sorted(merged) if status[exact.tolist().index(c)] ==
+                status[exact.tolist().index(b)]]
+        merged[b] = rnd.choice(same)
+    start = np.array([merged[b] for b in exact.tolist()])
+    assert refine_from(lts, start).tolist() == exact.tolist()

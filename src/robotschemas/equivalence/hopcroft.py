@@ -82,10 +82,11 @@ from robotschemas.equivalence._common import (
     gather_ranges,
     status_classes,
 )
+from robotschemas.equivalence.partition import refine_from
 from robotschemas.equivalence.signature import mix64, same_sets, set_hash, sorted_pairs
 from robotschemas.semantics.lts import LTS
 
-__all__ = ["HopcroftStats", "strong_hopcroft", "strong_hopcroft_stats"]
+__all__ = ["HAND_OVER_ROUNDS", "HopcroftStats", "strong_hopcroft", "strong_hopcroft_stats"]
 
 U64 = npt.NDArray[np.uint64]
 
@@ -105,6 +106,8 @@ class HopcroftStats:
     gathered_transitions: int = 0
     gathered_states: int = 0
     restarts: int = 0
+    #: the round after which the rest was handed to Paige–Tarjan (0: not handed over)
+    handed_over: int = 0
 
 
 def strong_hopcroft(lts: LTS, *, ignore_status: bool = False, seed: int = 0) -> IntArray:
@@ -134,13 +137,32 @@ def strong_hopcroft(lts: LTS, *, ignore_status: bool = False, seed: int = 0) -> 
     return strong_hopcroft_stats(lts, ignore_status=ignore_status, seed=seed)[0]
 
 
+#: hand over to Paige–Tarjan after at least this many rounds if the recent ones were
+#: small ...
+HAND_OVER_ROUNDS = 64
+#: ... gathering fewer elements per round on average than this (a round's numpy calls
+#: cost about as much as handling this many elements one by one in Python) ...
+HAND_OVER_WORK = 2048
+#: ... and once the rounds have cost what Paige–Tarjan would cost on the whole LTS
+#: (a round of small numpy calls is about 100 times the per-element cost of the plain
+#: Python Paige–Tarjan): so a chain refined a state at a time costs at most about twice
+#: what the better of the two would have cost (the ski-rental rule)
+ROUNDS_PER_ELEMENT = 1 / 100
+
+
 def strong_hopcroft_stats(
-    lts: LTS, *, ignore_status: bool = False, seed: int = 0, hash_bits: int = 64
+    lts: LTS, *, ignore_status: bool = False, seed: int = 0, hash_bits: int = 64,
+    hand_over: int = HAND_OVER_ROUNDS,
 ) -> tuple[IntArray, HopcroftStats]:
     """:func:`strong_hopcroft` that also returns its :class:`HopcroftStats`.
 
     ``hash_bits`` (1..64) truncates the key-set hash, for testing the collision path:
     the result is exact for every value, only the number of restarts changes.
+    ``hand_over`` (default :data:`HAND_OVER_ROUNDS`): after at least that many rounds,
+    and at least ``(n + m) / 100``, a run of ``hand_over`` small rounds (a long chain
+    refined a state at a time) hands the partition reached to
+    :func:`~.partition.refine_from` (Paige–Tarjan in plain Python, O(m log n)); 0
+    never hands over.
     """
     check_lts(lts)
     check_bool(ignore_status, "ignore_status")
@@ -164,7 +186,11 @@ def strong_hopcroft_stats(
     key_bound = labels * n
     state_of = lts.src
     while True:
-        blk = _Refinement(blk, labels, r_src, r_lab, r_off, seed, mask).run(stats)
+        refinement = _Refinement(blk, labels, r_src, r_lab, r_off, seed, mask)
+        blk = refinement.run(stats, hand_over)
+        if refinement.unfinished:
+            stats.handed_over = stats.rounds
+            return refine_from(lts, blk), stats
         seg, key = sorted_pairs(state_of, lts.lab * n + blk[lts.dst], key_bound)
         if same_sets(blk, seg, key, n):
             return canonical(blk), stats
@@ -253,11 +279,25 @@ class _Refinement:
         self.family = np.zeros(self.nb, dtype=np.int64)
         self.families = 1
 
-    def run(self, stats: HopcroftStats) -> IntArray:
-        """Refine until a round splits nothing; returns the block of every state."""
+    def run(self, stats: HopcroftStats, hand_over: int = 0) -> IntArray:
+        """Refine until a round splits nothing; returns the block of every state.
+
+        With ``hand_over`` > 0, stop early (``unfinished``) once that many rounds have
+        run and the last ones gathered little work each.
+        """
+        self.unfinished = False
+        recent: list[int] = []
+        at_least = max(hand_over, int((self.n + self.r_src.shape[0]) * ROUNDS_PER_ELEMENT))
         while self.pieces.shape[0] > 1:
             stats.rounds += 1
+            before = stats.gathered_transitions + stats.gathered_states
             edges, ej = self._gather(stats)
+            recent.append(stats.gathered_transitions + stats.gathered_states - before)
+            if hand_over and stats.rounds >= at_least and len(recent) >= hand_over:
+                if sum(recent[-hand_over:]) < hand_over * HAND_OVER_WORK:
+                    self.unfinished = True
+                    return self.blk
+                del recent[:-hand_over]
             if edges.size == 0:
                 break
             g_s, piece_hash = self._recount(edges, ej)

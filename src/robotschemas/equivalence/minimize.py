@@ -7,8 +7,8 @@ block; :func:`minimize` is the two together.
 =============  ==========================================================  =========
 equivalence    methods (first: default for big inputs)                     module
 =============  ==========================================================  =========
-strong         ``signature``, ``hopcroft``, ``paige-tarjan``,              signature,
-               ``kanellakis-smolka``, ``naive``                            hopcroft,
+strong         ``hopcroft``, ``signature``, ``paige-tarjan``,              hopcroft,
+               ``kanellakis-smolka``, ``naive``                            signature,
                                                                            partition
 branching      ``signature``, ``groote-wijs``, ``groote-vaandrager``,      branching,
                ``naive``                                                   groote_wijs,
@@ -58,8 +58,8 @@ Method = Callable[..., IntArray]
 
 METHODS: dict[str, dict[str, Method]] = {
     "strong": {
-        "signature": strong_signature,
         "hopcroft": strong_hopcroft,
+        "signature": strong_signature,
         "paige-tarjan": paige_tarjan,
         "kanellakis-smolka": kanellakis_smolka,
         "naive": naive_strong,

@@ -38,7 +38,7 @@ from robotschemas.equivalence._common import (
 )
 from robotschemas.semantics.lts import LTS
 
-__all__ = ["paige_tarjan"]
+__all__ = ["paige_tarjan", "refine_from"]
 
 
 class _Blocks:
@@ -134,8 +134,18 @@ def paige_tarjan(lts: LTS, *, ignore_status: bool = False) -> IntArray:
     """
     check_lts(lts)
     check_bool(ignore_status, "ignore_status")
+    return refine_from(lts, status_classes(lts, ignore_status))
+
+
+def refine_from(lts: LTS, start: IntArray) -> IntArray:
+    """The coarsest stable refinement of the partition ``start`` (Paige–Tarjan).
+
+    ``start`` must refine the status classes and be coarser than (or equal to) strong
+    bisimilarity, as every partition that a refinement algorithm reaches on its way
+    is: the result is then the bisimilarity classes.
+    """
     n, m = lts.num_states, lts.num_transitions
-    blocks = _Blocks(status_classes(lts, ignore_status))
+    blocks = _Blocks(canonical(start))
     src: list[int] = lts.src.tolist()
     lab: list[int] = lts.lab.tolist()
     # make the blocks stable with respect to the whole state set, label by label
