@@ -11,19 +11,20 @@ Inputs (seeded, see ``bench/_lts_gen.py``), at 10^4, 10^5 and 10^6 states:
 Measured, each run in a fresh worker subprocess: ``minimize(lts)`` with the default
 method (``hopcroft``: batched Paige–Tarjan over numpy, O(m log n) gathered work), with
 ``method="signature"`` (numpy signature refinement, the previous default) and with
-``method="paige-tarjan"`` (pure-Python Paige–Tarjan, O(m log n)), and bispy's Paige–Tarjan (PyPI ``bispy``, installed into
-this venv if missing) on the standard encoding of the LTS as an unlabelled graph: one
-extra node per transition, initial partition separating states by status and
-transition nodes by label; only blocks of original states are counted.  Times are the
-median of ``--repeat`` runs (default 3) up to 10^5 states and one run at 10^6; bispy
-runs ``--repeat`` times at 10^4, once at 10^5 (about 1.5 minutes each) and not above
-``--bispy-max`` states (default 10^5).  Only the algorithm call is timed (not building
-the LTS or bispy's networkx graph).  Memory is the peak RSS of the worker process
-(its ``getrusage(RUSAGE_SELF).ru_maxrss`` at exit: interpreter, numpy, the generated
-LTS and the algorithm) and, in brackets, the growth of that peak during the timed
-call.  The targets are checked for the default method and for ``signature``.  Branching
-minimisation is timed at 10^4 and 10^5 (no target), with the default method and with
-``groote-wijs`` (O(m (log n + log |Act|)), pure Python; one run at 10^5).
+``method="paige-tarjan"`` (pure-Python Paige–Tarjan, O(m log n)), and bispy's
+Paige–Tarjan (PyPI ``bispy``, installed into this venv if missing) on the standard
+encoding of the LTS as an unlabelled graph: one extra node per transition, initial
+partition separating states by status and transition nodes by label; only blocks of
+original states are counted. Times are the median of ``--repeat`` runs (default 3) up to
+10^5 states and one run at 10^6; bispy runs ``--repeat`` times at 10^4, once at 10^5
+(about 1.5 minutes each) and not above ``--bispy-max`` states (default 10^5). Only the
+algorithm call is timed (not building the LTS or bispy's networkx graph). Memory is the
+peak RSS of the worker process (its ``getrusage(RUSAGE_SELF).ru_maxrss`` at exit:
+interpreter, numpy, the generated LTS and the algorithm) and, in brackets, the growth of
+that peak during the timed call. The targets are checked for the default method and for
+``signature``. Branching minimisation is timed at 10^4 and 10^5 (no target), with the
+default method and with ``groote-wijs`` (O(m (log n + log |Act|)), pure Python; one run
+at 10^5).
 
 Run: ``python bench/bench_minimize.py`` or ``python -m bench --only minimize``
 (``--sizes 1e4,1e5``, ``--repeat``, ``--bispy-max``, ``--quick``).  Exit code 0 when

@@ -48,7 +48,7 @@ from robotschemas.equivalence._aut_write import aut_chunks
 from robotschemas.equivalence._common import check_lts
 from robotschemas.semantics.lts import LTS, RUNNING
 
-__all__ = ["AutFormatError", "read_aut", "write_aut"]
+__all__ = ["AutFormatError", "read_aut", "read_aut_bytes", "write_aut"]
 
 _BOM = b"\xef\xbb\xbf"
 
@@ -125,8 +125,8 @@ def read_aut_bytes(data: bytes | bytearray, size: int | None = None) -> LTS:
     lines = data.count(b"\n", 0, end) + (end > 0 and data[end - 1] != 10)
     number = 1
     while True:
-        cut = bytes(view[at:]).find(b"\n") if at < end else -1
-        stop = end if cut < 0 else at + cut
+        cut = data.find(b"\n", at, end) if at < end else -1
+        stop = end if cut < 0 else cut
         raw = bytes(view[at:stop])
         try:
             text = raw.decode("utf-8").strip()
