@@ -162,3 +162,19 @@ def test_parallel_checking_gives_the_serial_results_as_they_come() -> None:
     assert [r.to_json() for r in parallel] == [r.to_json() for r in serial]
     assert sorted(n for n, _, _ in seen) == sorted(law.name for law in laws)
     assert [d for _, d, _ in seen] == [1, 2, 3, 4] and {t for _, _, t in seen} == {4}
+
+
+def test_the_markdown_says_its_settings_and_what_the_quick_tier_decided() -> None:
+    from robotschemas.algebra.report import counts_sentence, markdown
+    from robotschemas.algebra.runner import Settings, check_laws
+
+    settings = Settings(tier="full", limit=4, equivalences=("strong",))
+    laws = [find_law(n) for n in ("net-comm", "eq28")]
+    results = check_laws(laws, settings)
+    text = markdown(results, "rs laws --update", settings)
+    assert f"Settings: {settings.describe()} (`{settings.command()}`)" in text
+    assert settings.command() == "rs laws --equiv strong --limit 4"
+    quick = counts_sentence(results, "strong", "quick")
+    assert f"The instances of the quick tier alone (checked first; what `rs laws --tier " \
+           f"quick` and `make demo` run) decide: {quick}." in text
+    assert "exit 3 when they differ" in text
