@@ -7,7 +7,7 @@ checker agrees.  The rewriter uses a law only if it is ``"equal"`` here.
 from __future__ import annotations
 
 STRONG: dict[str, str] = {
-    'net-assoc': 'equal',
+    'net-assoc': 'inconclusive',
     'net-comm': 'equal',
     'net-idem': 'equal',
     'net-identity': 'equal',
@@ -61,13 +61,13 @@ STRONG: dict[str, str] = {
     'sync-identity-NULL': 'differ',
     'sync-identity-INF': 'differ',
     'async-transitive': 'inconclusive',
-    'dist-::-over-net': 'inconclusive',
+    'dist-::-over-net': 'differ',
     'dist-:;-over-net': 'differ',
     'dist-::-over-#': 'differ',
-    'dist-net-over-::': 'differ',
+    'dist-net-over-::': 'inconclusive',
     'dist-net-over-#': 'differ',
     'dist-#-over-net': 'differ',
-    'dist-#-over-::': 'differ',
+    'dist-#-over-::': 'inconclusive',
     'eq23': 'differ',
     'eq25': 'equal',
     'eq28': 'differ',
