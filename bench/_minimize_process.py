@@ -129,10 +129,12 @@ def _spawn(argv: list[str], timeout: float) -> dict[str, Any] | None:
 
 
 def process(args: list[str], repeat: int, timeout: float = 600) -> dict[str, Any] | None:
-    """``rs ARGS`` as a whole process (interpreter start to exit), median of ``repeat``."""
-    walls = []
+    """``rs ARGS`` as a whole process (interpreter start to exit), median of ``repeat``:
+    wall time (``seconds``) and CPU time (``cpu``: user + system of the process)."""
+    walls, cpus = [], []
     for _ in range(repeat):
         start = time.perf_counter()
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         try:
             done = subprocess.run([sys.executable, "-m", "robotschemas.cli.main", *args],
                                   capture_output=True, text=True, timeout=timeout,
@@ -140,11 +142,14 @@ def process(args: list[str], repeat: int, timeout: float = 600) -> dict[str, Any
         except subprocess.TimeoutExpired:
             return None
         walls.append(time.perf_counter() - start)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
         if done.returncode != 0:
             print(f"  rs {' '.join(args)} failed:\n{done.stderr[-2000:]}", flush=True)
             return None
     inside = _spawn(["rs", *args], timeout)
-    return {"seconds": statistics.median(walls), "runs": len(walls),
+    return {"seconds": statistics.median(walls), "cpu": statistics.median(cpus),
+            "runs": len(walls),
             "peak_mb": inside["peak_mb"] if inside else float("nan"),
             "output": json.loads(done.stdout) if args[-1] == "--json" else done.stdout}
 

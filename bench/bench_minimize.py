@@ -198,7 +198,8 @@ def _process_section(args: argparse.Namespace, repeat: int,
                 extra = f"{r['output']['states']} states -> {r['output']['blocks']} blocks"
             elif "blocks" in r:
                 extra = f"{r['states']} states -> {r['blocks']} blocks"
-            print(f"  {name:44} {r['seconds']:8.3f} s  {r['peak_mb']:6.0f} MB  {extra}",
+            cpu = f" (CPU {r['cpu']:.3f} s)" if "cpu" in r else ""
+            print(f"  {name:44} {r['seconds']:8.3f} s{cpu}  {r['peak_mb']:6.0f} MB  {extra}",
                   flush=True)
         if every is not None and peer is not None:
             speed = peer["seconds"] / every["seconds"]
@@ -224,7 +225,8 @@ def _process_section(args: argparse.Namespace, repeat: int,
         br = _mp.process(["minimize", str(big), "--equiv", "branching", "--json"], 1)
         if br is not None:
             per = br["peak_mb"] / (br["output"]["transitions"] / 1e6)
-            print(f"  rs minimize --equiv branching {br['seconds']:8.3f} s, peak "
+            print(f"  rs minimize --equiv branching {br['seconds']:8.3f} s (CPU "
+                  f"{br['cpu']:.3f} s), peak "
                   f"{br['peak_mb']:.0f} MB = {per:.0f} MB per million transitions", flush=True)
             targets.append((f"branching rs minimize within {TARGET_BRANCHING_MB_PER_M:g} MB "
                             f"per million transitions (measured {per:.0f} MB)",
@@ -241,8 +243,9 @@ def _mcrl2_section(folder: Path, args: argparse.Namespace,
     print(f"\nrs minimize IN.aut --aut OUT.aut as a whole process, median of {repeat}, "
           "beside mCRL2's ltsconvert (the issue's figures for this machine, not measured "
           "here):", flush=True)
+    print("  wall time (CPU time of the process in brackets); the ratio is wall / mCRL2")
     print(f"  {'equivalence':>11} {'kind':>9} {'states':>8} {'trans':>8} {'blocks':>8} "
-          f"{'default':>9} {'O(m log n)':>11} {'mCRL2':>7}  ratio (ours / mCRL2)")
+          f"{'default':>17} {'O(m log n)':>17} {'mCRL2':>7}  ratio (ours / mCRL2)")
     for (eq, kind, n), theirs in _mp.MCRL2_PROCESS.items():
         if n not in sizes:
             continue
@@ -259,18 +262,19 @@ def _mcrl2_section(folder: Path, args: argparse.Namespace,
             print(f"  {eq:>11} {kind:>9} {n:>8}  failed")
             continue
         o = ours["output"]
-        cell = f"{bound['seconds']:10.2f}s" if bound else f"{'-':>11}"
+        cell = f"{bound['seconds']:7.2f}s ({bound['cpu']:6.2f})" if bound else f"{'-':>17}"
+        mine = f"{ours['seconds']:7.2f}s ({ours['cpu']:6.2f})"
         print(f"  {eq:>11} {kind:>9} {o['states']:>8} {o['transitions']:>8} "
-              f"{o['blocks']:>8} {ours['seconds']:8.2f}s {cell} {theirs:6.2f}s  "
+              f"{o['blocks']:>8} {mine:>17} {cell:>17} {theirs:6.2f}s  "
               f"{ours['seconds'] / theirs:.2f}" + (
                   f" (O(m log n): {bound['seconds'] / theirs:.2f})" if bound else ""),
               flush=True)
         targets.append((f"{eq} {kind} {n}: rs minimize at or ahead of mCRL2's "
-                        f"{theirs:g} s (measured {ours['seconds']:.2f} s)",
-                        ours["seconds"] <= theirs))
+                        f"{theirs:g} s (measured {ours['seconds']:.2f} s, CPU "
+                        f"{ours['cpu']:.2f} s)", ours["seconds"] <= theirs))
         if bound is not None:
             targets.append((f"{eq} {kind} {n}: {good} at or ahead of mCRL2's {theirs:g} s "
-                            f"(measured {bound['seconds']:.2f} s)",
+                            f"(measured {bound['seconds']:.2f} s, CPU {bound['cpu']:.2f} s)",
                             bound["seconds"] <= theirs))
     return targets
 
