@@ -28,7 +28,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from robotschemas.equivalence._aut_lines import AutFormatError, parse_transition
+from robotschemas.equivalence._aut_lines import AutFormatError, decode_line, parse_transition
 from robotschemas.equivalence._common import IntArray
 from robotschemas.semantics.lts import ABORT, OK, TAU
 
@@ -172,13 +172,7 @@ def _by_lines(data: bytes | bytearray, nl: IntArray, first: int, line0: int,
     lines: list[int] = []
     for k, (a, b) in enumerate(zip(starts, nl.tolist(), strict=True)):
         number = line0 + k
-        raw = bytes(data[a:b])
-        try:
-            text = raw.decode("utf-8").strip()
-        except UnicodeDecodeError as e:
-            raise AutFormatError(
-                number, f"not UTF-8 text (byte 0x{raw[e.start]:02x} at column {e.start + 1})"
-            ) from None
+        text = decode_line(bytes(data[a:b]), number)
         if text:
             trip.append(parse_transition(text, number, n))
             lines.append(number)

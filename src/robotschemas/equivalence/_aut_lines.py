@@ -26,6 +26,7 @@ __all__ = [
     "RESERVED",
     "AutFormatError",
     "check_state_count",
+    "decode_line",
     "parse_header",
     "parse_transition",
     "read_aut_lines",
@@ -48,6 +49,16 @@ class AutFormatError(RSError, ValueError):
         super().__init__(f"line {line}: {message}")
         self.line = line
         self.message = message
+
+
+def decode_line(raw: bytes, number: int) -> str:
+    """Line ``number`` as text without surrounding blanks; not UTF-8 is an error."""
+    try:
+        return raw.decode("utf-8").strip()
+    except UnicodeDecodeError as e:
+        raise AutFormatError(
+            number, f"not UTF-8 text (byte 0x{raw[e.start]:02x} at column {e.start + 1})"
+        ) from None
 
 
 def parse_header(line: str, number: int) -> tuple[int, int, int]:

@@ -42,6 +42,7 @@ from robotschemas.equivalence._aut_lines import (
     RESERVED,
     AutFormatError,
     check_state_count,
+    decode_line,
     parse_header,
 )
 from robotschemas.equivalence._aut_write import aut_chunks
@@ -127,13 +128,7 @@ def read_aut_bytes(data: bytes | bytearray, size: int | None = None) -> LTS:
     while True:
         cut = data.find(b"\n", at, end) if at < end else -1
         stop = end if cut < 0 else cut
-        raw = bytes(view[at:stop])
-        try:
-            text = raw.decode("utf-8").strip()
-        except UnicodeDecodeError as e:
-            raise AutFormatError(
-                number, f"not UTF-8 text (byte 0x{raw[e.start]:02x} at column {e.start + 1})"
-            ) from None
+        text = decode_line(bytes(view[at:stop]), number)
         if text:
             header = parse_header(text, number)
             break
