@@ -9,21 +9,22 @@ Inputs (seeded, see ``bench/_lts_gen.py``), at 10^4, 10^5 and 10^6 states:
   equal that of the small LTS, which is checked.
 
 Measured, each run in a fresh worker subprocess: ``minimize(lts)`` with the default
-method (numpy signature refinement), with ``method="hopcroft"`` (batched Paige–Tarjan
-over numpy: O(m log n) gathered work) and with ``method="paige-tarjan"`` (pure-Python
-Paige–Tarjan, O(m log n)), and bispy's Paige–Tarjan (PyPI ``bispy``, installed into
-this venv if missing) on the standard encoding of the LTS as an unlabelled graph: one
-extra node per transition, initial partition separating states by status and
-transition nodes by label; only blocks of original states are counted.  Times are the
-median of ``--repeat`` runs (default 3) up to 10^5 states and one run at 10^6; bispy
-runs ``--repeat`` times at 10^4, once at 10^5 (about 1.5 minutes each) and not above
-``--bispy-max`` states (default 10^5).  Only the algorithm call is timed (not building
-the LTS or bispy's networkx graph).  Memory is the peak RSS of the worker process
-(its ``getrusage(RUSAGE_SELF).ru_maxrss`` at exit: interpreter, numpy, the generated
-LTS and the algorithm) and, in brackets, the growth of that peak during the timed
-call.  The targets are checked for the default method and for ``hopcroft``.  Branching
-minimisation is timed at 10^4 and 10^5 (no target), with the default method and with
-``groote-wijs`` (O(m (log n + log |Act|)), pure Python; one run at 10^5).
+method (``hopcroft``: batched Paige–Tarjan over numpy, O(m log n) gathered work), with
+``method="signature"`` (numpy signature refinement, the previous default) and with
+``method="paige-tarjan"`` (pure-Python Paige–Tarjan, O(m log n)), and bispy's
+Paige–Tarjan (PyPI ``bispy``, installed into this venv if missing) on the standard
+encoding of the LTS as an unlabelled graph: one extra node per transition, initial
+partition separating states by status and transition nodes by label; only blocks of
+original states are counted. Times are the median of ``--repeat`` runs (default 3) up to
+10^5 states and one run at 10^6; bispy runs ``--repeat`` times at 10^4, once at 10^5
+(about 1.5 minutes each) and not above ``--bispy-max`` states (default 10^5). Only the
+algorithm call is timed (not building the LTS or bispy's networkx graph). Memory is the
+peak RSS of the worker process (its ``getrusage(RUSAGE_SELF).ru_maxrss`` at exit:
+interpreter, numpy, the generated LTS and the algorithm) and, in brackets, the growth of
+that peak during the timed call. The targets are checked for the default method and for
+``signature``. Branching minimisation is timed at 10^4 and 10^5 (no target), with the
+default method and with ``groote-wijs`` (O(m (log n + log |Act|)), pure Python; one run
+at 10^5).
 
 Run: ``python bench/bench_minimize.py`` or ``python -m bench --only minimize``
 (``--sizes 1e4,1e5``, ``--repeat``, ``--bispy-max``, ``--quick``).  Exit code 0 when
@@ -43,9 +44,20 @@ import time
 from pathlib import Path
 from typing import Any
 
+try:
+    from bench import _minimize_process as _mp
+except ImportError:
+    import _minimize_process as _mp  # type: ignore[no-redef]
+
 TARGET_RANDOM_1E6 = 16.0
 TARGET_BLOWN_1E6 = 7.0
 TARGET_SPEEDUP = 20.0
+#: rs minimize of the 180k-transition file, as a whole process, against bispy alone
+TARGET_PROCESS_SPEEDUP = 20.0
+#: the vectorised .aut reader against the line reader it replaced
+TARGET_READ_SPEEDUP = 10.0
+#: peak RSS of rs minimize --equiv branching, MB per million transitions
+TARGET_BRANCHING_MB_PER_M = 1024.0
 SEEDS = {"random": 2024, "blown-up": 2025}
 MCRL2 = (
     ("random", 100_000, 0.39, "282 k transitions"),
@@ -54,13 +66,15 @@ MCRL2 = (
 )
 
 
-def _make(kind: str, n: int) -> tuple[Any, int]:
+def _make(kind: str, n: int, path: str = "") -> tuple[Any, int]:
     try:
         from bench._lts_gen import blown_up_lts, random_lts
     except ImportError:
         from _lts_gen import blown_up_lts, random_lts  # type: ignore[no-redef]
-    from robotschemas.equivalence import partition
+    from robotschemas.equivalence import partition, read_aut
 
+    if kind == "aut":
+        return read_aut(path), -1
     if kind == "random":
         return random_lts(n, SEEDS[kind]), -1
     big, small = blown_up_lts(n, SEEDS[kind])
@@ -69,7 +83,7 @@ def _make(kind: str, n: int) -> tuple[Any, int]:
 
 def _worker(spec: dict[str, Any]) -> dict[str, Any]:
     """One measured run (executed in a fresh subprocess)."""
-    lts, expected = _make(spec["kind"], spec["n"])
+    lts, expected = _make(spec["kind"], spec["n"], spec.get("path", ""))
     tool = spec["tool"]
     graph = partition0 = None
     if tool == "bispy":
@@ -112,11 +126,12 @@ def _worker(spec: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def _run(kind: str, n: int, tool: str, repeat: int, timeout: float) -> dict[str, Any] | None:
+def _run(kind: str, n: int, tool: str, repeat: int, timeout: float,
+         path: str = "") -> dict[str, Any] | None:
     """Median over ``repeat`` worker subprocesses; None on timeout or failure."""
     runs = []
     for _ in range(repeat):
-        spec = json.dumps({"kind": kind, "n": n, "tool": tool})
+        spec = json.dumps({"kind": kind, "n": n, "tool": tool, "path": path})
         try:
             done = subprocess.run(
                 [sys.executable, str(Path(__file__).resolve()), "--worker", spec],
@@ -158,6 +173,112 @@ def _fmt(r: dict[str, Any] | None) -> str:
     return f"{r['seconds']:8.3f}s {r['peak_mb']:6.0f}MB(+{r['grow_mb']:.0f})"
 
 
+def _process_section(args: argparse.Namespace, repeat: int,
+                     bispy: bool) -> list[tuple[str, bool | None]]:
+    """rs minimize as a whole process, and reading .aut; returns the targets."""
+    import tempfile
+
+    targets: list[tuple[str, bool | None]] = []
+    with tempfile.TemporaryDirectory(prefix="bench-minimize-") as tmp:
+        folder = Path(tmp)
+        f180 = _mp.file_180k(folder)
+        print(f"\nrs minimize as a whole process (start to exit), median of {repeat}, on "
+              f"{f180.name} (60000 states, 180000 transitions):", flush=True)
+        whole = _mp.process(["minimize", str(f180), "--json"], repeat)
+        every = _mp.process(["minimize", str(f180), "--no-reach", "--json"], repeat)
+        peer = _run("aut", 0, "bispy", 1, args.bispy_timeout, str(f180)) if bispy else None
+        for name, r in (("rs minimize F.aut (reachable part)", whole),
+                        ("rs minimize --no-reach F.aut (all states)", every),
+                        ("bispy Paige-Tarjan alone, all states", peer)):
+            if r is None:
+                print(f"  {name:44} -")
+                continue
+            extra = ""
+            if "output" in r:
+                extra = f"{r['output']['states']} states -> {r['output']['blocks']} blocks"
+            elif "blocks" in r:
+                extra = f"{r['states']} states -> {r['blocks']} blocks"
+            cpu = f" (CPU {r['cpu']:.3f} s)" if "cpu" in r else ""
+            print(f"  {name:44} {r['seconds']:8.3f} s{cpu}  {r['peak_mb']:6.0f} MB  {extra}",
+                  flush=True)
+        if every is not None and peer is not None:
+            speed = peer["seconds"] / every["seconds"]
+            targets.append((f"rs minimize --no-reach (whole process) at least "
+                            f"{TARGET_PROCESS_SPEEDUP:g}x bispy's Paige-Tarjan alone on "
+                            f"180k transitions (measured {speed:.1f}x)",
+                            speed >= TARGET_PROCESS_SPEEDUP))
+            if whole is not None:
+                print(f"  default (reachable part): {peer['seconds'] / whole['seconds']:.1f}x "
+                      "bispy's time on all states")
+        big = _mp.file_2m(folder, int(args.read_states))
+        fast, lines = _mp.read_figures(big, repeat)
+        print(f"\nreading {big.name} ({big.stat().st_size / 1e6:.0f} MB):", flush=True)
+        for name, r in (("read_aut (vectorised)", fast), ("the line reader", lines)):
+            if r is not None:
+                print(f"  {name:44} {r['seconds']:8.3f} s  {r['peak_mb']:6.0f} MB  "
+                      f"{r['transitions']} transitions", flush=True)
+        if fast is not None and lines is not None:
+            speed = lines["seconds"] / fast["seconds"]
+            targets.append((f"read_aut at least {TARGET_READ_SPEEDUP:g}x the line reader on "
+                            f"{fast['transitions']} transitions (measured {speed:.1f}x)",
+                            speed >= TARGET_READ_SPEEDUP))
+        br = _mp.process(["minimize", str(big), "--equiv", "branching", "--json"], 1)
+        if br is not None:
+            per = br["peak_mb"] / (br["output"]["transitions"] / 1e6)
+            print(f"  rs minimize --equiv branching {br['seconds']:8.3f} s (CPU "
+                  f"{br['cpu']:.3f} s), peak "
+                  f"{br['peak_mb']:.0f} MB = {per:.0f} MB per million transitions", flush=True)
+            targets.append((f"branching rs minimize within {TARGET_BRANCHING_MB_PER_M:g} MB "
+                            f"per million transitions (measured {per:.0f} MB)",
+                            per <= TARGET_BRANCHING_MB_PER_M))
+        targets += _mcrl2_section(folder, args, repeat)
+    return targets
+
+
+def _mcrl2_section(folder: Path, args: argparse.Namespace,
+                   repeat: int) -> list[tuple[str, bool | None]]:
+    """rs minimize IN.aut --aut OUT.aut (as ltsconvert reads and writes) against mCRL2."""
+    targets: list[tuple[str, bool | None]] = []
+    sizes = [n for n in (100_000, 1_000_000) if n <= args.process_max]
+    print(f"\nrs minimize IN.aut --aut OUT.aut as a whole process, median of {repeat}, "
+          "beside mCRL2's ltsconvert (the issue's figures for this machine, not measured "
+          "here):", flush=True)
+    print("  wall time (CPU time of the process in brackets); the ratio is wall / mCRL2")
+    print(f"  {'equivalence':>11} {'kind':>9} {'states':>8} {'trans':>8} {'blocks':>8} "
+          f"{'default':>17} {'O(m log n)':>17} {'mCRL2':>7}  ratio (ours / mCRL2)")
+    for (eq, kind, n), theirs in _mp.MCRL2_PROCESS.items():
+        if n not in sizes:
+            continue
+        path = _mp.file_generated(folder, kind, n)
+        out = str(folder / "out.aut")
+        base = ["minimize", str(path), "--equiv", eq, "--aut", out, "--json"]
+        ours = _mp.process(base, repeat)
+        good = "hopcroft" if eq == "strong" else "groote-wijs"
+        bound = None
+        if eq == "strong" or n <= args.gw_max:
+            bound = _mp.process([*base[:-1], "--method", good, "--json"],
+                                repeat if n <= 100_000 else 1)
+        if ours is None:
+            print(f"  {eq:>11} {kind:>9} {n:>8}  failed")
+            continue
+        o = ours["output"]
+        cell = f"{bound['seconds']:7.2f}s ({bound['cpu']:6.2f})" if bound else f"{'-':>17}"
+        mine = f"{ours['seconds']:7.2f}s ({ours['cpu']:6.2f})"
+        print(f"  {eq:>11} {kind:>9} {o['states']:>8} {o['transitions']:>8} "
+              f"{o['blocks']:>8} {mine:>17} {cell:>17} {theirs:6.2f}s  "
+              f"{ours['seconds'] / theirs:.2f}" + (
+                  f" (O(m log n): {bound['seconds'] / theirs:.2f})" if bound else ""),
+              flush=True)
+        targets.append((f"{eq} {kind} {n}: rs minimize at or ahead of mCRL2's "
+                        f"{theirs:g} s (measured {ours['seconds']:.2f} s, CPU "
+                        f"{ours['cpu']:.2f} s)", ours["seconds"] <= theirs))
+        if bound is not None:
+            targets.append((f"{eq} {kind} {n}: {good} at or ahead of mCRL2's {theirs:g} s "
+                            f"(measured {bound['seconds']:.2f} s, CPU {bound['cpu']:.2f} s)",
+                            bound["seconds"] <= theirs))
+    return targets
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="bench_minimize", description=__doc__.split("\n")[0])
     ap.add_argument("--sizes", default="1e4,1e5,1e6", help="comma-separated state counts")
@@ -166,18 +287,38 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--bispy-timeout", type=float, default=400.0, help="seconds per bispy run")
     ap.add_argument("--no-install", action="store_true", help="do not pip install bispy")
     ap.add_argument("--no-pt", action="store_true", help="skip the Paige-Tarjan runs")
-    ap.add_argument("--no-hopcroft", action="store_true", help="skip the hopcroft runs")
+    ap.add_argument("--no-hopcroft", action="store_true",
+                    help="skip the runs of the other numpy method (signature)")
     ap.add_argument("--quick", action="store_true", help="sizes 1e4 only, one run each")
+    ap.add_argument("--process-only", action="store_true",
+                    help="only the whole-process figures (rs minimize, reading .aut)")
+    ap.add_argument("--no-process", action="store_true", help="skip the whole-process figures")
+    ap.add_argument("--read-states", type=float, default=710_000,
+                    help="states of the random LTS whose .aut file is read (710000: 2 M "
+                    "transitions)")
+    ap.add_argument("--process-max", type=float, default=1e6,
+                    help="largest LTS of the comparison with mCRL2's figures")
+    ap.add_argument("--gw-max", type=float, default=1e5,
+                    help="largest LTS that groote-wijs runs on as a whole process")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
+    ap.add_argument(_mp.WORKER, dest="process_worker", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.worker:
         print(json.dumps(_worker(json.loads(args.worker))))
+        return 0
+    if args.process_worker:
+        print(json.dumps(_mp.worker(json.loads(args.process_worker))))
         return 0
     sizes = [10_000] if args.quick else [int(float(x)) for x in args.sizes.split(",")]
     repeat = 1 if args.quick else args.repeat
     bispy = _have_bispy(not args.no_install)
     if not bispy:
         print("note: bispy is not available; the peer comparison is skipped", flush=True)
+    process_targets: list[tuple[str, bool | None]] = []
+    if not args.no_process:
+        process_targets = _process_section(args, repeat, bispy)
+    if args.process_only:
+        return _verdict(process_targets, [])
     print(
         "strong minimisation, seconds (median) and peak RSS of the worker process "
         "(+ growth during the call)",
@@ -185,7 +326,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     head = (
         f"{'size':>8} {'kind':>9} {'states':>8} {'trans':>8} {'blocks':>7}  "
-        f"{'default (signature)':>22}  {'hopcroft':>22}  {'paige-tarjan':>22}  "
+        f"{'default (hopcroft)':>22}  {'signature':>22}  {'paige-tarjan':>22}  "
         f"{'bispy':>22}  {'bispy/ours':>10}"
     )
     print(head)
@@ -200,7 +341,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{n:>8} {kind:>9}  default method failed")
                 checks.append((f"default method runs on {kind} {n}", False))
                 continue
-            hop = None if args.no_hopcroft else _run(kind, n, "strong:hopcroft", reps, 3600)
+            hop = None if args.no_hopcroft else _run(kind, n, "strong:signature", reps, 3600)
             pt = None if args.no_pt else _run(kind, n, "strong:paige-tarjan", reps, 3600)
             peer = None
             if bispy and n <= args.bispy_max:
@@ -216,7 +357,7 @@ def main(argv: list[str] | None = None) -> int:
             if hop is not None:
                 checks.append(
                     (
-                        f"hopcroft finds the same blocks ({kind} {n})",
+                        f"signature finds the same blocks ({kind} {n})",
                         hop["blocks"] == ours["blocks"],
                     )
                 )
@@ -276,9 +417,9 @@ def main(argv: list[str] | None = None) -> int:
     if 1_000_000 in sizes:
         for kind, limit in (("random", TARGET_RANDOM_1E6), ("blown-up", TARGET_BLOWN_1E6)):
             r = by.get((1_000_000, kind))
-            for name, col in (("default", 2), ("hopcroft", 3)):
+            for name, col in (("default", 2), ("signature", 3)):
                 got = r[col] if r is not None else None
-                if name == "hopcroft" and args.no_hopcroft:
+                if name == "signature" and args.no_hopcroft:
                     continue
                 targets.append(
                     (
@@ -290,7 +431,7 @@ def main(argv: list[str] | None = None) -> int:
     for (n, kind), (_, _, ours, hop, _, peer) in sorted(by.items()):
         if peer is None:
             continue
-        for name, got in (("default", ours), ("hopcroft", hop)):
+        for name, got in (("default", ours), ("signature", hop)):
             if got is None:
                 continue
             speedup = peer["seconds"] / got["seconds"]
@@ -301,6 +442,10 @@ def main(argv: list[str] | None = None) -> int:
                     speedup >= TARGET_SPEEDUP,
                 )
             )
+    return _verdict(process_targets + targets, checks)
+
+
+def _verdict(targets: list[tuple[str, bool | None]], checks: list[tuple[str, bool]]) -> int:
     print("\ntargets and checks")
     ok = True
     for text, passed in targets:

@@ -17,8 +17,10 @@ from collections.abc import Sequence
 from typing import Any
 
 from .checker import EQUIVALENCE_ORDER, LawResult
+from .runner import Settings
 
-__all__ = ["markdown", "summary_counts", "to_json", "verdict_word", "write_verified"]
+__all__ = ["counts_sentence", "markdown", "summary_counts", "to_json", "verdict_word",
+           "write_verified"]
 
 
 def verdict_word(r: LawResult, equivalence: str) -> str:
@@ -37,13 +39,26 @@ def _mark(r: LawResult, equivalence: str) -> str:
     return {True: "agrees", False: "DISAGREES", None: "?"}[c]
 
 
-def summary_counts(results: Sequence[LawResult], equivalence: str = "strong"
-                   ) -> dict[str, int]:
+def summary_counts(results: Sequence[LawResult], equivalence: str = "strong",
+                   tier: str | None = None) -> dict[str, int]:
+    """How many laws agree with the paper, disagree, are inconclusive; with ``tier``,
+    as the instances of that smaller tier (checked first) decided them."""
     out = {"agrees": 0, "disagrees": 0, "inconclusive": 0}
     for r in results:
-        c = r.confirmed(equivalence)
+        if tier is None or tier not in r.tiers:
+            c = r.confirmed(equivalence)
+        else:
+            v = r.tiers[tier][equivalence]
+            c = None if v == "inconclusive" else (v == "equal") == (r.law.claim == "equal")
         out["agrees" if c else ("disagrees" if c is False else "inconclusive")] += 1
     return out
+
+
+def counts_sentence(results: Sequence[LawResult], equivalence: str = "strong",
+                    tier: str | None = None) -> str:
+    c = summary_counts(results, equivalence, tier)
+    return (f"{c['agrees']} claims agree with the semantics, {c['disagrees']} disagree, "
+            f"{c['inconclusive']} are inconclusive")
 
 
 def to_json(results: Sequence[LawResult]) -> dict[str, Any]:
@@ -52,7 +67,8 @@ def to_json(results: Sequence[LawResult]) -> dict[str, Any]:
                         if results and e in results[0].verdicts}}
 
 
-def markdown(results: Sequence[LawResult], command: str = "rs laws --markdown") -> str:
+def markdown(results: Sequence[LawResult], command: str = "rs laws --markdown",
+             settings: Settings | None = None) -> str:
     """docs/laws.md: the paper's claim beside what the semantics shows."""
     eqs = [e for e in EQUIVALENCE_ORDER if results and e in results[0].verdicts]
     timed = results[0].timed if results else True
@@ -73,10 +89,18 @@ def markdown(results: Sequence[LawResult], command: str = "rs laws --markdown") 
         "hold; a \"No\" entry or an inequality must fail).",
         "",
     ]
-    counts = summary_counts(results)
-    lines.append(f"Under strong bisimilarity: {counts['agrees']} claims agree with the "
-                 f"semantics, {counts['disagrees']} disagree, {counts['inconclusive']} are "
-                 "inconclusive.")
+    if settings is not None:
+        lines += [f"Settings: {settings.describe()} (`{settings.command()}`). A richer tier "
+                  "checks the instances of the smaller tiers first, so it finds every "
+                  "counterexample they find (within the time per law), then its own; "
+                  "the time per law is CPU time of the process that checks it, so other work "
+                  "on the machine does not shorten it (a slower CPU does).", ""]
+    lines.append(f"Under strong bisimilarity: {counts_sentence(results)}.")
+    smaller = [t for t in ("quick",) if results and all(t in r.tiers for r in results)]
+    for t in smaller:
+        decided = counts_sentence(results, "strong", t)
+        lines.append(f"The instances of the {t} tier alone (checked first; what `rs laws "
+                     f"--tier {t}` and `make demo` run) decide: {decided}.")
     lines.append("")
     head = "| law | where | property | equation | paper | " + " | ".join(eqs) + " | agrees |"
     lines += [head, "|" + "---|" * (5 + len(eqs) + 1)]
@@ -88,7 +112,25 @@ def markdown(results: Sequence[LawResult], command: str = "rs laws --markdown") 
         eq = f"`{law.lhs}` = `{law.rhs}`".replace("|", "\\|")
         lines.append(f"| {law.name} | {law.table} | {law.property} | {eq} | {claim} | "
                      f"{cells} | {agree} |")
-    lines += ["", "## Counterexamples", ""]
+    lines += [
+        "",
+        "## Using the laws that hold",
+        "",
+        "`rs simplify` rewrites a plan with the laws found to hold under strong "
+        "bisimilarity (the `holds` entries of the strong column), and checks every step "
+        "on the whole term. Commutative operators are rewritten modulo commutativity: "
+        "the components of a network or an assemblage and the operands of a `#` chain "
+        "(with `bi-assoc`) are put in a normal order (by their text), a repeated `#` "
+        "operand is dropped (`bi-idem`), and operands are swapped first when only the "
+        "swapped term fits a law, so `INF # Timeout[10]` and `Timeout[10] # INF` both "
+        "become `Timeout[10]`. `rs equal --algebraic` compares the normal forms of two "
+        "plans: exit 0 when they are the same (equal), exit 3 when they differ (*not "
+        "decided*: the laws used are not complete, so different normal forms do not "
+        "mean different plans; `rs equal` without `--algebraic` decides).",
+        "",
+        "## Counterexamples",
+        "",
+    ]
     for r in results:
         v = r.verdicts.get("strong")
         if v is None or v.counterexample is None:
