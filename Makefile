@@ -14,11 +14,12 @@ $(STAMP): pyproject.toml
 	@$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]'
 	@touch $(STAMP)
 
-# System tools (graphviz `dot` for SVG pictures, `spin` for the benchmark peer).
+# System tools (graphviz `dot` for SVG pictures, headless chromium and its driver for the
+# browser view's tests and screenshots, `spin` for the benchmark peer).
 # Installed through apt where we are root and apt exists; otherwise a note is printed
 # and the features that need them say so clearly when used.
 $(SYSSTAMP): $(STAMP)
-	@$(BIN)/python tools/system_deps.py graphviz:dot
+	@$(BIN)/python tools/system_deps.py graphviz:dot chromium:chromium chromium-driver:chromedriver
 	@touch $(SYSSTAMP)
 
 demo: setup

@@ -1,0 +1,227 @@
+"""The plan as a tree of its operators and instances, tied to the places of a trace.
+
+A kernel trace names, for every process it creates, the *site* it comes from (an index
+into the header's ``sites``: the text of one instance or primitive of the plan) and the
+enclosing instance (``parent``).  Operators are not recorded.  The tree is made from
+the program's term, with the body of every defined schema under its instance, and each
+instance or primitive node gets the site whose text it has; the node's activations are
+then the created processes with that site whose enclosing instance comes from the
+node's enclosing instance node (its ``psite``).
+
+Sites are matched by their text, in the order the plan's compiler allocates them: the
+body of a definition comes after the site of its first instance, and the places of one
+body are taken left to right.  Where one text stands for one shared SI (Definition 7:
+two identical components of one concurrent scope), every node with that text in the
+body gets the one site.  A defined schema used inside its own body (recursion) is
+expanded once more below itself; deeper levels show in that copy.
+
+Examples
+--------
+>>> from ...loader import parse_text, resolve_target
+>>> prog = parse_text("port a, b\\nT = IN[a]<v> : OUT[b, v] ; IN[a]<w>")
+>>> model, term = resolve_target(prog, "T", None)
+>>> nodes = plan_tree(model, term, ["T", "IN[a]<v>", "OUT[b, v]", "IN[a]<w>"])
+>>> [(n.label, n.site, n.psite) for n in nodes]
+[('T', 0, None), (';', None, 0), (':', None, 0), ('IN[a]<v>', 1, 0), ('OUT[b, v]', 2, 0), \
+('IN[a]<w>', 3, 0)]
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from ...syntax import ast as A
+from ...syntax.model import Model
+from ...syntax.printer import format_term
+
+__all__ = ["MAX_NODES", "TreeNode", "instance_tree", "match_steps", "plan_tree", "site_text"]
+
+#: the tree stops expanding definition bodies past this many nodes (the page then adds
+#: the places it meets in the trace as they come)
+MAX_NODES = 4000
+
+_OP_NAMES = {";": "sequence", ":": "precondition", "::": "async recurrence",
+             ":;": "sync recurrence", "#": "transcondition", "##": "transcondition (one way)"}
+
+
+@dataclass(frozen=True)
+class TreeNode:
+    """One node of the plan tree.
+
+    ``kind`` is ``op`` (an operator), ``net`` or ``asm`` (a network, an assemblage),
+    ``prim`` (a primitive), ``inst`` (an instance of a basic schema or automaton) or
+    ``def`` (an instance of a defined schema, with its body below it).  ``site`` is the
+    trace's place of a ``prim``/``inst``/``def`` node (None: not matched, or an
+    operator); ``psite`` the site of the enclosing ``def`` node (None at top level).
+    """
+
+    id: int
+    parent: int | None
+    kind: str
+    label: str
+    text: str
+    site: int | None = None
+    psite: int | None = None
+    note: str = ""
+    results: tuple[str, ...] = ()  # the names an instance or primitive binds
+
+    def to_json(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def site_text(t: A.Instance | A.Primitive) -> str:
+    """The text the kernel records as the site of ``t`` (an instance without its ports
+    and results; a primitive as written).
+
+    >>> from ...syntax.parser import parse_term
+    >>> site_text(parse_term("Tray<t>")), site_text(parse_term("IN[a]<v>"))
+    ('Tray', 'IN[a]<v>')
+    """
+    if isinstance(t, A.Instance):
+        return format_term(A.Instance(t.name, t.args))
+    return format_term(t)
+
+
+def _children(t: A.Term) -> list[A.Term]:
+    if isinstance(t, A.Compose):
+        return [t.left, t.right]
+    if isinstance(t, A.Network | A.Assemblage):
+        return list(t.components)
+    return []
+
+
+def _body(model: Model, t: A.Term) -> tuple[str, A.Term] | None:
+    if not isinstance(t, A.Instance):
+        return None
+    info = model.schemas.get(t.name)
+    if info is None or info.kind not in ("defined", "restriction") or info.body is None:
+        return None
+    return t.name, info.body
+
+
+Path = tuple[int, ...]
+
+
+class _Sites:
+    """Which site each place of each body has (by text, in allocation order)."""
+
+    def __init__(self, sites: list[str]) -> None:
+        self.by_text: dict[str, list[int]] = {}
+        for i, text in enumerate(sites):
+            self.by_text.setdefault(text, []).append(i)
+        self.taken: set[int] = set()
+        self.in_body: dict[tuple[str, str], int] = {}  # (body, text) -> last site taken
+        self.of: dict[tuple[str, Path], int | None] = {}
+
+    def pick(self, body: str, text: str, after: int | None) -> int | None:
+        candidates = self.by_text.get(text, [])
+        for s in candidates:
+            if s not in self.taken and (after is None or s > after):
+                self.taken.add(s)
+                self.in_body[(body, text)] = s
+                return s
+        if (body, text) in self.in_body:  # one shared SI (Definition 7)
+            return self.in_body[(body, text)]
+        return candidates[0] if candidates else None
+
+
+def _assign(model: Model, t: A.Term, body: str, path: Path, after: int | None,
+            sites: _Sites, seen: set[str]) -> None:
+    """Give every place a site, in the order the compiler allocates them."""
+    stack: list[tuple[A.Term, Path]] = [(t, path)]
+    while stack:
+        node, p = stack.pop()
+        if isinstance(node, A.Instance | A.Primitive):
+            site = sites.pick(body, site_text(node), after)
+            sites.of[(body, p)] = site
+            inner = _body(model, node)
+            if inner is not None and inner[0] not in seen:
+                seen.add(inner[0])
+                _assign(model, inner[1], inner[0], (), site, sites, seen)
+            continue
+        kids = _children(node)
+        for i in reversed(range(len(kids))):
+            stack.append((kids[i], (*p, i)))
+
+
+def plan_tree(model: Model, term: A.Term, sites: list[str]) -> list[TreeNode]:
+    """The tree of ``term`` (pre-order, parents first) with its places matched to
+    ``sites`` (the trace header's list)."""
+    where = _Sites(sites)
+    _assign(model, term, "", (), None, where, set())
+    nodes: list[TreeNode] = []
+
+    def add(t: A.Term, body: str, path: Path, parent: int | None, psite: int | None,
+            open_bodies: frozenset[tuple[str, int | None]]) -> None:
+        if len(nodes) >= MAX_NODES:
+            return
+        nid = len(nodes)
+        text = format_term(t)
+        if isinstance(t, A.Instance | A.Primitive):
+            site = where.of.get((body, path))
+            inner = _body(model, t)
+            kind = "prim" if isinstance(t, A.Primitive) else ("def" if inner else "inst")
+            key = (inner[0], site) if inner else None
+            note = "recursive: its runs below show in the copy above" \
+                if key is not None and key in open_bodies else ""
+            nodes.append(TreeNode(nid, parent, kind, text, text, site, psite, note,
+                                  tuple(t.results)))
+            if inner is not None and key is not None and not note:
+                add(inner[1], inner[0], (), nid, site, open_bodies | {key})
+            return
+        if isinstance(t, A.Compose):
+            label, kind = t.op, "op"
+            note = _OP_NAMES.get(t.op, "")
+        else:
+            kind = "asm" if isinstance(t, A.Assemblage) else "net"
+            label = "[ ]" if kind == "asm" else "( , )"
+            note = "assemblage" if kind == "asm" else "network"
+        nodes.append(TreeNode(nid, parent, kind, label, text, None, psite, note))
+        for i, child in enumerate(_children(t)):
+            add(child, body, (*path, i), nid, psite, open_bodies)
+
+    add(term, "", (), None, None, frozenset())
+    return nodes
+
+
+def instance_tree(events: list[dict[str, Any]], sites: list[str]) -> list[TreeNode]:
+    """The tree when the program is not at hand: one node per place that the trace
+    creates processes at, under the node of its enclosing instance's place."""
+    nodes: list[TreeNode] = []
+    key_of: dict[tuple[int, int | None], int] = {}
+    first_of_site: dict[int, int] = {}
+    site_of: dict[int, int] = {}
+    for e in events:
+        if e.get("kind") != "create":
+            continue
+        site = int(e.get("site", -1))
+        parent = e.get("parent")
+        psite = site_of.get(parent) if parent is not None else None
+        site_of[e["id"]] = site
+        key = (site, psite)
+        if key in key_of:
+            continue
+        up = first_of_site.get(psite) if psite is not None else None
+        text = sites[site] if 0 <= site < len(sites) else str(e.get("label", e.get("name")))
+        nid = len(nodes)
+        nodes.append(TreeNode(nid, up, "inst", text, text, site, psite))
+        key_of[key] = nid
+        first_of_site.setdefault(site, nid)
+    return nodes
+
+
+def match_steps(nodes: list[TreeNode], subterms: list[str]) -> list[int | None]:
+    """For each step's subterm (a counterexample's text), the tree node that has that
+    text, or else the smallest node whose text contains it; None when none does."""
+    exact: dict[str, int] = {}
+    for n in nodes:
+        exact.setdefault(n.text, n.id)
+    out: list[int | None] = []
+    for sub in subterms:
+        found = exact.get(sub)
+        if found is None and sub:
+            inside = [n for n in nodes if sub in n.text]
+            found = min(inside, key=lambda n: len(n.text)).id if inside else None
+        out.append(found)
+    return out
