@@ -56,6 +56,15 @@ def register(sub: Any) -> None:
                    help="stop (status running) after N events (default 2000000)")
     p.add_argument("--trace", metavar="F.json", help="save every event as JSON")
     p.add_argument("--timeline", metavar="F.svg", help="draw the run (svg, png or pdf)")
+    p.add_argument("--html", metavar="F.html",
+                   help="write the run as a page for the browser (see rs view)")
+    p.add_argument("--serve", action="store_true",
+                   help="serve the run's page on 127.0.0.1, live while it runs (with "
+                   "--realtime), then until Ctrl-C or --serve-for")
+    p.add_argument("--port", type=int, default=0, metavar="N",
+                   help="with --serve: the port (default: any free one)")
+    p.add_argument("--serve-for", type=non_negative, metavar="S",
+                   help="with --serve: stop serving S seconds after the run ends")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_importer_options(p)
     p.set_defaults(handler=cmd_run)
@@ -91,8 +100,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise CommandError("rs: error: give either a definition NAME or -e TERM")
     loaded = load(args.file, options=importer_options(args))
     schemas = _schemas(args.schemas)
-    live = None
-    if args.realtime and not args.json and sys.stderr.isatty():
+    live: Any = None
+    if args.serve:
+        live = _live_server(args, loaded)
+    elif args.realtime and not args.json and sys.stderr.isatty():
         from ..kernel._live import LiveView
 
         live = LiveView()
@@ -103,9 +114,26 @@ def cmd_run(args: argparse.Namespace) -> int:
                      ran_mean=args.ran_mean, max_events=args.max_events, file=loaded.path,
                      source=loaded.source, observer=live)
     except RSStaticError as e:
+        if args.serve:
+            live.close()
         print_diagnostics(e.diagnostics, loaded.source)
         raise CommandError("", 2) from None
+    except BaseException:
+        if args.serve:
+            live.close()
+        raise
     wrote = []
+    if args.html or args.serve:
+        from ..viz.web.data import PlanSource
+        from ..viz.web.page import trace_page, write_page
+
+        page = trace_page(result.trace, source=PlanSource(loaded.path, None,
+                                                          program=loaded.program))
+        if args.html:
+            write_page(args.html, page)
+            wrote.append(f"page {args.html}")
+        if args.serve:
+            live.finish(page, {k: v for k, v in result.trace.header.items()})
     if args.trace:
         result.trace.save(args.trace)
         wrote.append(f"trace {args.trace}")
@@ -120,10 +148,37 @@ def cmd_run(args: argparse.Namespace) -> int:
         emit_json(result.to_json())
     else:
         _print_run(args, result, wrote)
+    if args.serve:
+        from .view_cmds import linger
+
+        sys.stdout.flush()
+        linger(live, args.serve_for)
     # 0: ended ok, or still running at --until; 1: abort, stuck, or stopped by a bound
     # (livelock, event limit) before --until
     done = result.status == "ok" or (result.status == "running" and result.reason == "until")
     return 0 if done else 1
+
+
+def _live_server(args: argparse.Namespace, loaded: Any) -> Any:
+    """The observer that serves the run's page (live) on 127.0.0.1, listening."""
+    from ..loader import resolve_target
+    from ..viz.web.serve import LiveServer
+    from ..viz.web.tree import plan_tree
+
+    model, target = resolve_target(loaded.program, args.name, args.expr, results=True)
+    header = {"program": loaded.path, "definition": args.name,
+              "term": args.expr if args.expr is not None else args.name,
+              "source_sha256": hashlib.sha256(loaded.source.encode()).hexdigest(),
+              "seed": args.seed, "clock": "realtime" if args.realtime else "virtual",
+              "time_scale": args.time_scale if args.realtime else None, "until": args.until}
+    server = LiveServer(header, lambda sites: plan_tree(model, target, sites), port=args.port,
+                        title=f"{args.name or args.expr} ({loaded.path})")
+    url = server.listen()
+    until = f"for {args.serve_for:g} s after the run" if args.serve_for is not None \
+        else "until Ctrl-C"
+    sys.stdout.write(f"serving the run at {url} (live; then {until}; nothing is opened)\n")
+    sys.stdout.flush()
+    return server
 
 
 def _print_run(args: argparse.Namespace, r: Any, wrote: list[str]) -> None:

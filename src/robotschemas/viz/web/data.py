@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from ...errors import RSError
+from ...syntax import ast as A
 from ...kernel import Trace
 from .tree import TreeNode, instance_tree, match_steps, plan_tree
 
@@ -103,10 +104,12 @@ class Encoder:
 
 
 class PlanSource:
-    """The program a trace came from, as found: its path and text, or why not."""
+    """The program a trace came from, as found: its path and text (or the program
+    already parsed), or why not."""
 
-    def __init__(self, path: str | None, text: str | None, note: str = "") -> None:
-        self.path, self.text, self.note = path, text, note
+    def __init__(self, path: str | None, text: str | None, note: str = "",
+                 program: A.Program | None = None) -> None:
+        self.path, self.text, self.note, self.program = path, text, note, program
 
 
 def find_program(header: dict[str, Any], trace_path: str | None = None,
@@ -145,9 +148,12 @@ def tree_for(header: dict[str, Any], events: list[dict[str, Any]],
     from ...loader import read_source, resolve_target
 
     sites = [str(s) for s in header.get("sites") or []]
-    if source.text is not None and source.path is not None:
+    if source.program is not None or (source.text is not None and source.path is not None):
         try:
-            prog = read_source(source.path, source.text).program
+            prog = source.program
+            if prog is None:
+                assert source.path is not None and source.text is not None
+                prog = read_source(source.path, source.text).program
             name = header.get("definition")
             term = header.get("term")
             if name:

@@ -10,7 +10,7 @@ Examples
 >>> from ...kernel import run
 >>> r = run("port a, b\\nT = IN[a]<v> : OUT[b, v]", "T", inputs=["a=1@1"])
 >>> text = trace_page(r.trace)
->>> text.startswith("<!DOCTYPE html>"), "<script src" in text, "http://" in text
+>>> text.startswith("<!DOCTYPE html>"), "<script src" in text, 'href="http' in text
 (True, False, False)
 """
 

@@ -81,8 +81,8 @@ LtsView.prototype.build = function () {
       value: "0", "aria-label": "step of the path" });
     const b = (id, text) => el("button", { id: id }, text);
     this.where = el("span", { id: "where" });
-    sc.append(b("first", "\u23ee"), b("prev", "\u25c0"), this.range, b("next", "\u25b6"),
-      b("last", "\u23ed"), this.where);
+    sc.append(b("first", "|<"), b("prev", "<"), this.range, b("next", ">"),
+      b("last", ">|"), this.where);
     r.appendChild(sc);
     const panels = el("div", { id: "panels" });
     const s = el("section", { id: "p-steps" });
