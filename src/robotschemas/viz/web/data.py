@@ -27,8 +27,8 @@ from pathlib import Path
 from typing import Any
 
 from ...errors import RSError
-from ...syntax import ast as A
 from ...kernel import Trace
+from ...syntax import ast as A
 from .tree import TreeNode, instance_tree, match_steps, plan_tree
 
 __all__ = ["FIELDS", "KINDS", "Encoder", "PlanSource", "find_program", "run_data",

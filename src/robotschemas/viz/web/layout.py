@@ -55,13 +55,14 @@ def layered(n: int, initial: int, edges: list[tuple[int, int]]
         layers.setdefault(depth[s], []).append(s)
     rank = {s: i for layer in layers.values() for i, s in enumerate(layer)}
 
+    def centre(s: int, neighbours: list[list[int]]) -> float:
+        near = [rank[t] for t in neighbours[s] if depth[t] != depth[s]]
+        return sum(near) / len(near) if near else float(rank[s])
+
     def sweep(keys: list[int], neighbours: list[list[int]]) -> None:
         for d in keys:
             layer = layers[d]
-            def centre(s: int) -> float:
-                near = [rank[t] for t in neighbours[s] if depth[t] != d]
-                return sum(near) / len(near) if near else float(rank[s])
-            layer.sort(key=lambda s: (centre(s), rank[s]))
+            layer.sort(key=lambda s: (centre(s, neighbours), rank[s]))
             for i, s in enumerate(layer):
                 rank[s] = i
 

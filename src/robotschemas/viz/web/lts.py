@@ -158,10 +158,10 @@ def lts_data(exp: Exploration, title: str, *, max_drawn: int = MAX_DRAWN,
         bs, bd = int(blocks[s]), int(blocks[d])
         if minimised and label == TAU and bs == bd and (bs, bd) not in index:
             continue  # an inert step inside one class
-        k = index.get((bs, bd))
-        if k is None:
+        edge = index.get((bs, bd))
+        if edge is None:
             continue
-        steps.append({"s": bs, "label": label, "d": bd, "e": k,
+        steps.append({"s": bs, "label": label, "d": bd, "e": edge,
                       "cycle": cycle_from >= 0 and j >= cycle_from})
     data["lts"] = {"initial": shown.initial, "states": states, "edges": edge_list,
                    "width": width, "height": height, "minimised": minimised}

@@ -92,8 +92,9 @@ def state_at(events: list[dict[str, Any]], nodes: list[TreeNode], index: int,
                     status[nid] = end_status(e["status"], e["cause"], run_status)
         elif kind in ("read", "write"):
             ids = node_of.get(e["id"], [])
-            key = f"n{ids[0]}.{e['port']}" if ids else f"s{site_of.get(e['id'])}.{e['port']}"
-            ports[key] = e["value"]
+            port_key = f"n{ids[0]}.{e['port']}" if ids else \
+                f"s{site_of.get(e['id'])}.{e['port']}"
+            ports[port_key] = e["value"]
         elif kind == "input":
             ports[f"in.{e['port']}"] = e["value"]
         elif kind == "output":

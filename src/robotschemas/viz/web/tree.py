@@ -10,10 +10,12 @@ node's enclosing instance node (its ``psite``).
 
 Sites are matched by their text, in the order the plan's compiler allocates them: the
 body of a definition comes after the site of its first instance, and the places of one
-body are taken left to right.  Where one text stands for one shared SI (Definition 7:
-two identical components of one concurrent scope), every node with that text in the
-body gets the one site.  A defined schema used inside its own body (recursion) is
-expanded once more below itself; deeper levels show in that copy.
+body are taken left to right.  Where a term is one SI by Definition 7 (it occurs in
+two flattened components of one concurrent scope, with its ports on the components
+that hold it), every node of that term in the scope gets the one site.  A defined
+schema used inside its own body (recursion) is expanded once more below itself;
+deeper levels show in that copy.  A creation that no node matches (the page's script
+checks every one) gets a node of its own under its enclosing instance's node.
 
 Examples
 --------
@@ -32,6 +34,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from ...syntax import ast as A
+from ...syntax.interface import is_concurrent, term_interface
 from ...syntax.model import Model
 from ...syntax.printer import format_term
 
@@ -103,53 +106,111 @@ def _body(model: Model, t: A.Term) -> tuple[str, A.Term] | None:
 Path = tuple[int, ...]
 
 
+def _key(t: A.Instance | A.Primitive) -> str:
+    """The text of a place as one SI of Definition 7 names it: a primitive without its
+    label and with its results renamed ``__r0, ...`` (an instance's site text has
+    neither anyway)."""
+    if isinstance(t, A.Primitive):
+        return format_term(A.Primitive(t.name, t.args, tuple(
+            f"__r{i}" for i in range(len(t.results)))))
+    return site_text(t)
+
+
+class _Scope:
+    """A concurrent scope of Definition 7 and the places that are one SI in it."""
+
+    def __init__(self, model: Model, node: A.Term) -> None:
+        flat: list[tuple[int, A.Term]] = []
+
+        def flatten(t: A.Term, direct: int) -> None:
+            if is_concurrent(t):
+                for c in _children(t):
+                    flatten(c, direct)
+            else:
+                flat.append((direct, t))
+
+        comps = _children(node)
+        for d, c in enumerate(comps):
+            flatten(c, d)
+        seen: dict[str, set[int]] = {}
+        fits: dict[str, bool] = {}
+        for fi, (d, c) in enumerate(flat):
+            for leaf in A.subterms(c):
+                if isinstance(leaf, A.Instance | A.Primitive):
+                    k = _key(leaf)
+                    seen.setdefault(k, set()).add(fi)
+                    fits[k] = fits.get(k, True) and _fits(model, leaf, comps[d])
+        #: the keys that are one SI here (in two flattened components, ports on them)
+        self.shared = {k for k, where in seen.items() if len(where) > 1 and fits[k]}
+        self.site: dict[str, int | None] = {}
+
+
+def _fits(model: Model, t: A.Term, component: A.Term) -> bool:
+    """Whether the ports of ``t`` are ports of ``component`` (else a connection or an
+    assemblage inside it takes them, and Definition 7 is not applied)."""
+    inner = term_interface(t, model, strict=False)
+    outer = term_interface(component, model, strict=False)
+    return set(inner.ins) <= set(outer.ins) and set(inner.outs) <= set(outer.outs)
+
+
 class _Sites:
     """Which site each place of each body has (by text, in allocation order)."""
 
-    def __init__(self, sites: list[str]) -> None:
+    def __init__(self, model: Model, sites: list[str]) -> None:
+        self.model = model
         self.by_text: dict[str, list[int]] = {}
         for i, text in enumerate(sites):
             self.by_text.setdefault(text, []).append(i)
         self.taken: set[int] = set()
-        self.in_body: dict[tuple[str, str], int] = {}  # (body, text) -> last site taken
         self.of: dict[tuple[str, Path], int | None] = {}
 
-    def pick(self, body: str, text: str, after: int | None) -> int | None:
-        candidates = self.by_text.get(text, [])
+    def new(self, t: A.Instance | A.Primitive, after: int | None) -> int | None:
+        texts = {site_text(t), _key(t)}
+        candidates = sorted(s for text in texts for s in self.by_text.get(text, []))
         for s in candidates:
             if s not in self.taken and (after is None or s > after):
                 self.taken.add(s)
-                self.in_body[(body, text)] = s
                 return s
-        if (body, text) in self.in_body:  # one shared SI (Definition 7)
-            return self.in_body[(body, text)]
-        return candidates[0] if candidates else None
+        return candidates[-1] if candidates else None
+
+    def pick(self, t: A.Instance | A.Primitive, scopes: tuple[_Scope, ...],
+             after: int | None) -> int | None:
+        key = _key(t)
+        for scope in scopes:  # the outermost scope that shares it wins
+            if key in scope.shared:
+                if key not in scope.site:
+                    scope.site[key] = self.new(t, after)
+                return scope.site[key]
+        return self.new(t, after)
 
 
-def _assign(model: Model, t: A.Term, body: str, path: Path, after: int | None,
-            sites: _Sites, seen: set[str]) -> None:
-    """Give every place a site, in the order the compiler allocates them."""
-    stack: list[tuple[A.Term, Path]] = [(t, path)]
+def _assign(t: A.Term, body: str, after: int | None, sites: _Sites, seen: set[str]) -> None:
+    """Give every place of a body a site, in the order the compiler allocates them."""
+    # (term, path, scopes around it, whether it is a component of a concurrent term)
+    stack: list[tuple[A.Term, Path, tuple[_Scope, ...], bool]] = [(t, (), (), False)]
     while stack:
-        node, p = stack.pop()
+        node, p, scopes, in_concurrent = stack.pop()
         if isinstance(node, A.Instance | A.Primitive):
-            site = sites.pick(body, site_text(node), after)
+            site = sites.pick(node, scopes, after)
             sites.of[(body, p)] = site
-            inner = _body(model, node)
+            inner = _body(sites.model, node)
             if inner is not None and inner[0] not in seen:
                 seen.add(inner[0])
-                _assign(model, inner[1], inner[0], (), site, sites, seen)
+                _assign(inner[1], inner[0], site, sites, seen)
             continue
+        concurrent = is_concurrent(node)
+        if concurrent and not in_concurrent:  # a new scope; nested ones are flattened
+            scopes = (*scopes, _Scope(sites.model, node))
         kids = _children(node)
         for i in reversed(range(len(kids))):
-            stack.append((kids[i], (*p, i)))
+            stack.append((kids[i], (*p, i), scopes, concurrent))
 
 
 def plan_tree(model: Model, term: A.Term, sites: list[str]) -> list[TreeNode]:
     """The tree of ``term`` (pre-order, parents first) with its places matched to
     ``sites`` (the trace header's list)."""
-    where = _Sites(sites)
-    _assign(model, term, "", (), None, where, set())
+    where = _Sites(model, sites)
+    _assign(term, "", None, where, set())
     nodes: list[TreeNode] = []
 
     def add(t: A.Term, body: str, path: Path, parent: int | None, psite: int | None,
