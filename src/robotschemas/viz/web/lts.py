@@ -156,11 +156,9 @@ def lts_data(exp: Exploration, title: str, *, max_drawn: int = MAX_DRAWN,
     steps = []
     for j, (s, label, d) in enumerate(path or []):
         bs, bd = int(blocks[s]), int(blocks[d])
-        if minimised and label == TAU and bs == bd and (bs, bd) not in index:
-            continue  # an inert step inside one class
         edge = index.get((bs, bd))
-        if edge is None:
-            continue
+        if edge is None or label not in edge_list[edge]["labels"]:
+            continue  # an inert tau step inside one class of a branching quotient
         steps.append({"s": bs, "label": label, "d": bd, "e": edge,
                       "cycle": cycle_from >= 0 and j >= cycle_from})
     data["lts"] = {"initial": shown.initial, "states": states, "edges": edge_list,
