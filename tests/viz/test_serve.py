@@ -106,7 +106,11 @@ def test_a_live_run_streams_every_event_of_its_trace() -> None:
     live = LiveServer({"definition": "T"}, lambda sites: plan_tree(model, term, sites))
     port = int(live.listen().rsplit(":", 1)[1].strip("/"))
     got: dict[str, Any] = {}
-    reader = threading.Thread(target=lambda: got.update(zip(("m", "h"), read_stream(port))))
+
+    def read() -> None:
+        got["m"], got["h"] = read_stream(port)
+
+    reader = threading.Thread(target=read)
     reader.start()
     try:
         r = run(src, "T", inputs=["a=1@0.5"], realtime=True, time_scale=0.1, observer=live)

@@ -58,11 +58,12 @@ def test_a_place_runs_while_any_of_its_copies_runs() -> None:
 def test_ports_show_the_last_value_that_passed() -> None:
     nodes, events, status = states("port a: 0..3, b: 0..3\nT = IN[a]<v> :; OUT[b, v]", "T",
                                    inputs=["a=1@1", "a=2@2"], until=3)
-    in_node = [n for n in nodes if n.label == "IN[a]<v>"][0]
+    in_node = next(n for n in nodes if n.label == "IN[a]<v>")
+    out_node = next(n for n in nodes if n.label == "OUT[b, v]")
     reads = [i for i, e in enumerate(events) if e["kind"] == "read"]
     s = state_at(events, nodes, reads[1], status)
     assert s.ports == {"in.a": 2, f"n{in_node.id}.a": 2, "out.b": 1,
-                       f"n{[n for n in nodes if n.label == 'OUT[b, v]'][0].id}.b": 1}
+                       f"n{out_node.id}.b": 1}
     assert s.bindings[in_node.id] == {"v": 1}  # the second IN has not ended yet
 
 
