@@ -37,6 +37,12 @@ function rsStart() {
       drawn: view.timeline.drawn.get(r.node.id) || 0, y: r.y, h: r.h,
     }));
   };
+  // scroll the lanes to `top` px, draw at once, and say what was drawn
+  api.drawAt = function (top) {
+    view.scroll.scrollTop = top;
+    view.draw();
+    return { top: view.scroll.scrollTop, height: view.scroll.clientHeight, lanes: api.lanes() };
+  };
   // the time of each of `count` steps forward from the current selection, each
   // including the style and layout work it causes (the benchmark's measure)
   api.stepTimes = function (count) {

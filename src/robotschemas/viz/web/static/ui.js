@@ -67,6 +67,8 @@ function View(data, root) {
   this.rowEls = new Map();
   this.portEls = new Map();
   this.follow = true;
+  this.live = !!data.live;
+  this.liveDone = false;
   this.build();
   this.timeline = new Timeline(this, this.canvas);
   this.layout();
@@ -565,7 +567,9 @@ View.prototype.find = function (q) {
   const query = this.query;
   this.matches = [];
   if (query) for (const n of this.model.nodes) {
-    let hit = n.label.toLowerCase().indexOf(query) >= 0 || n.text.toLowerCase().indexOf(query) >= 0;
+    const op = n.kind === "op" || n.kind === "net" || n.kind === "asm";
+    let hit = n.label.toLowerCase().indexOf(query) >= 0 ||
+      (!op && n.text.toLowerCase().indexOf(query) >= 0);
     if (!hit) for (const p of n.portNames) if (p.toLowerCase().indexOf(query) >= 0) { hit = true; break; }
     if (!hit && n.where) hit = n.where.toLowerCase().indexOf(query) >= 0;
     if (hit) this.matches.push(n);
@@ -644,8 +648,6 @@ View.prototype.updateSteps = function () {
 
 // ----------------------------------------------------------------------- live
 View.prototype.connect = function (live) {
-  this.live = true;
-  this.liveDone = false;
   const url = live.url + "?from=" + this.model.n + "&vals=" + this.model.vals.length;
   const src = new EventSource(url);
   this.source = src;
