@@ -103,7 +103,8 @@ def rows(driver: Any) -> dict[str, dict[str, str]]:
         const out = {};
         for (const r of document.querySelectorAll('#rows .row[data-node]')) {
           const dot = r.querySelector('.dot');
-          out[r.dataset.node] = {status: r.dataset.status, label: r.querySelector('.lbl').textContent,
+          out[r.dataset.node] = {status: r.dataset.status,
+            label: r.querySelector('.lbl').textContent,
             colour: dot ? getComputedStyle(dot).backgroundColor : '', cls: r.className};
         }
         return out;""")
@@ -118,6 +119,13 @@ def ports(driver: Any) -> dict[str, Any]:
         }
         return out;""")
     return {k: json.loads(v) for k, (v, _) in cells.items() if v != ""}
+
+
+def text(driver: Any, element_id: str) -> str | None:
+    """The text of an element, read at once (the live page rebuilds its header)."""
+    return driver.execute_script(  # type: ignore[no-any-return]
+        "const e = document.getElementById(arguments[0]); return e ? e.textContent : null",
+        element_id)
 
 
 def press(driver: Any, *keys: str) -> None:
@@ -311,16 +319,14 @@ def test_a_realtime_run_is_shown_live(driver: Any, tmp_path: Path) -> None:
         seen = []
         state = driver.execute_script("return RSVIEW.state()")
         assert state["live"] and not state["liveDone"]
-        assert driver.find_element("id", "live").text == "live"
-        assert driver.find_element("id", "status").text == "running"
+        assert text(driver, "live") == "live" and text(driver, "status") == "running"
         while not state["liveDone"]:
             seen.append(state["count"])
             time.sleep(0.2)
             state = driver.execute_script("return RSVIEW.state()")
         assert len(set(seen)) >= 3  # events arrived while it ran
-        WebDriverWait(driver, 10).until(
-            lambda d: d.find_element("id", "status").text == "ok")
-        assert driver.find_element("id", "live").text == "live run ended"
+        WebDriverWait(driver, 10).until(lambda d: text(d, "status") == "ok")
+        assert text(driver, "live") == "live run ended"
         assert state["runStatus"] == "ok" and state["ports"]["out.b"] == 1
         assert console_errors(driver) == []
         assert {u.split("/")[2] for u in requests(driver)} == {url.split("/")[2]}
