@@ -24,6 +24,33 @@ function actColour(act, runStatus) {
   return COLOURS[endStatus(act.status, act.cause, runStatus)] || COLOURS.done;
 }
 
+// shapes gathered per style and drawn with one fill (or stroke) each: thousands of
+// bars and marks cost a few canvas calls
+function Batch() { this.fills = new Map(); this.strokes = new Map(); }
+Batch.prototype.fill = function (style) {
+  let p = this.fills.get(style);
+  if (!p) { p = new Path2D(); this.fills.set(style, p); }
+  return p;
+};
+Batch.prototype.stroke = function (style, width) {
+  const key = style + "|" + width;
+  let p = this.strokes.get(key);
+  if (!p) { p = new Path2D(); this.strokes.set(key, p); }
+  return p;
+};
+Batch.prototype.flush = function (ctx) {
+  for (const [style, p] of this.fills) { ctx.fillStyle = style; ctx.fill(p); }
+  for (const [key, p] of this.strokes) {
+    const cut = key.lastIndexOf("|");
+    ctx.strokeStyle = key.slice(0, cut);
+    ctx.lineWidth = +key.slice(cut + 1);
+    ctx.stroke(p);
+  }
+  ctx.lineWidth = 1;
+  this.fills.clear();
+  this.strokes.clear();
+};
+
 function Timeline(view, canvas) {
   this.view = view;
   this.canvas = canvas;
@@ -32,6 +59,7 @@ function Timeline(view, canvas) {
   this.x1 = 1;
   this.drawn = new Map(); // node id -> bars drawn in the last frame (for the tests)
   this.frames = 0;
+  this.batch = new Batch();
 }
 
 Timeline.prototype.size = function () {
@@ -101,9 +129,9 @@ Timeline.prototype.follow = function (i) {
   this.x1 = this.x0 + span;
 };
 
-// the first index j in [0, n) whose X(get(j)) >= x
-Timeline.prototype.firstFrom = function (n, get, x) {
-  let lo = 0, hi = n;
+// the first index j in [from, n) whose X(get(j)) >= x (X(get(j)) ascends with j)
+Timeline.prototype.firstFrom = function (n, get, x, from) {
+  let lo = from || 0, hi = n;
   while (lo < hi) {
     const mid = (lo + hi) >> 1;
     if (this.X(get(mid)) < x) lo = mid + 1; else hi = mid;
@@ -111,10 +139,39 @@ Timeline.prototype.firstFrom = function (n, get, x) {
   return lo;
 };
 
+// The picture is two layers: the lanes (bars, marks, arrows, ticks), drawn only when
+// the view, the data or the rows change, and kept in an offscreen canvas; and the
+// selection (the cursor and the shade over what comes after it) with the axis, drawn
+// over a copy of it each time.  Moving the selection redraws only the second.
 Timeline.prototype.draw = function () {
   this.size();
+  const v = this.view;
+  const key = [this.x0, this.x1, v.scrollTop(), this.w, this.h, this.canvas.width,
+    v.model.version, v.rowsStamp, v.axis].join("|");
+  if (!this.layer || this.layerKey !== key) {
+    if (!this.layer) this.layer = document.createElement("canvas");
+    this.layer.width = this.canvas.width;
+    this.layer.height = this.canvas.height;
+    const own = this.ctx;
+    this.ctx = this.layer.getContext("2d");
+    this.ctx.setTransform(own.getTransform());
+    try { this.drawLanes(); } finally { this.ctx = own; }
+    this.layerKey = key;
+    this.frames++;
+  }
+  const ctx = this.ctx;
+  ctx.save();
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
+  ctx.drawImage(this.layer, 0, 0);
+  ctx.restore();
+  ctx.font = "11px system-ui, sans-serif";
+  this.drawFuture();
+  this.drawAxis();
+};
+
+Timeline.prototype.drawLanes = function () {
   const ctx = this.ctx, v = this.view;
-  this.frames++;
   ctx.clearRect(0, 0, this.w, this.h);
   ctx.font = "11px system-ui, sans-serif";
   const top = v.scrollTop();
@@ -133,10 +190,10 @@ Timeline.prototype.draw = function () {
     if (v.cex) this.drawCexRow(r, y);
     else this.drawRow(r, y);
   }
+  this.batch.flush(ctx);
   if (v.cex) this.drawCycle(top);
   else this.drawArrows(top, bottom);
-  this.drawFuture();
-  this.drawAxis();
+  this.batch.flush(ctx);
 };
 
 Timeline.prototype.drawTicks = function (top) {
@@ -155,18 +212,18 @@ Timeline.prototype.drawTicks = function (top) {
       ctx.lineTo(p, this.h);
     }
   } else {
-    const tc = m.timeChanges;
-    const lo = this.firstFrom(tc.length, (j) => tc[j], this.x0);
-    let lastP = -10;
-    for (let j = lo; j < tc.length; j++) {
+    // a tick between two events whose times are in different units; at most one line
+    // every 3 px (then a jump by binary search)
+    const tc = m.timeChanges, get = (j) => tc[j];
+    let j = this.firstFrom(tc.length, get, this.x0, 0);
+    while (j < tc.length) {
       const i = tc[j];
       if (i > this.x1) break;
-      if (Math.floor(m.t[i] + 1e-9) <= Math.floor(m.t[i - 1] + 1e-9)) continue;
+      if (Math.floor(m.t[i] + 1e-9) <= Math.floor(m.t[i - 1] + 1e-9)) { j++; continue; }
       const p = Math.round(this.px(i - 0.5)) + 0.5;
-      if (p - lastP < 3) continue;
-      lastP = p;
       ctx.moveTo(p, AXIS);
       ctx.lineTo(p, this.h);
+      j = this.firstFrom(tc.length, get, this.unpx(p + 3), j + 1);
     }
   }
   ctx.stroke();
@@ -186,67 +243,81 @@ Timeline.prototype.drawRow = function (r, y) {
   for (let lane = 0; lane < node.lanes.length; lane++) {
     const acts = node.lanes[lane];
     const ly = y + 4 + Math.min(lane, 3) * LANE;
-    // acts of one lane do not overlap: their ends ascend as their starts do
-    let lo = 0, hi = acts.length;
-    while (lo < hi) {
-      const mid = (lo + hi) >> 1;
-      const a = acts[mid];
-      const e = a.e >= 0 ? this.X(a.e) : endX;
-      if (e < this.x0) lo = mid + 1; else hi = mid;
-    }
-    let lastPx = -2;
-    for (let j = lo; j < acts.length; j++) {
+    // acts of one lane do not overlap, so their ends ascend as their starts do: after a
+    // bar, jump to the first act that ends in a later pixel column (at most one bar
+    // per column, however many acts it holds)
+    const endOf = (j) => { const a = acts[j]; return a.e >= 0 ? this.X(a.e) : endX; };
+    let j = this.firstEnd(acts.length, endOf, this.x0, 0);
+    while (j < acts.length) {
       const a = acts[j];
       const s = this.X(a.i);
       if (s > this.x1) break;
-      const e = a.e >= 0 ? this.X(a.e) : endX;
+      const e = endOf(j);
       const p0 = this.px(s), p1 = this.px(e);
       const wpx = Math.max(2, p1 - p0);
-      if (p1 - p0 < 1 && Math.floor(p0) <= lastPx) continue;
-      lastPx = Math.floor(p0 + wpx);
-      ctx.fillStyle = actColour(a, m.runStatus);
-      ctx.fillRect(p0, ly, wpx, LANE - 3);
-      if (a.error >= 0) { ctx.fillStyle = "#8e0000"; ctx.fillRect(p0, ly + LANE - 5, wpx, 2); }
+      this.batch.fill(actColour(a, m.runStatus)).rect(p0, ly, wpx, LANE - 3);
+      if (a.error >= 0) this.batch.fill("#8e0000").rect(p0, ly + LANE - 5, wpx, 2);
       bars++;
+      j = this.firstEnd(acts.length, endOf, this.unpx(Math.floor(p0 + wpx) + 1), j + 1);
     }
   }
   this.drawMarks(node.marks, y, r.h);
   this.drawn.set(node.id, bars);
 };
 
+// the first j in [from, n) with end(j) >= x (end ascending)
+Timeline.prototype.firstEnd = function (n, end, x, from) {
+  let lo = from, hi = n;
+  while (lo < hi) {
+    const mid = (lo + hi) >> 1;
+    if (end(mid) < x) lo = mid + 1; else hi = mid;
+  }
+  return lo;
+};
+
+// marks in view, at most a few per pixel column: after the ones of a column, jump to
+// the next column by binary search
 Timeline.prototype.drawMarks = function (marks, y, h) {
   const ctx = this.ctx, m = this.view.model;
-  const lo = this.firstFrom(marks.length, (j) => marks[j], this.x0);
-  let lastPx = -5, lastKind = -1;
+  const get = (j) => marks[j];
+  let j = this.firstFrom(marks.length, get, this.x0, 0);
   const mid = y + h / 2;
-  for (let j = lo; j < marks.length; j++) {
-    const i = marks[j];
-    const x = this.X(i);
+  while (j < marks.length) {
+    const first = marks[j];
+    const x = this.X(first);
     if (x > this.x1) break;
     const p = Math.round(this.px(x));
-    const kind = m.kind[i];
-    if (p === lastPx && kind === lastKind) continue;
-    lastPx = p;
-    lastKind = kind;
-    const name = m.kinds[kind];
-    if (name === "write" || name === "input") {
-      ctx.fillStyle = "#263238";
-      ctx.beginPath(); ctx.moveTo(p - 3, mid + 1); ctx.lineTo(p + 3, mid + 1);
-      ctx.lineTo(p, mid - 5); ctx.fill();
-    } else if (name === "read" || name === "output") {
-      ctx.fillStyle = "#546e7a";
-      ctx.beginPath(); ctx.moveTo(p - 3, mid - 1); ctx.lineTo(p + 3, mid - 1);
-      ctx.lineTo(p, mid + 5); ctx.fill();
-    } else if (name === "kill" || name === "error") {
-      ctx.strokeStyle = name === "kill" ? "#e65100" : "#b71c1c";
-      ctx.lineWidth = 2;
-      ctx.beginPath(); ctx.moveTo(p - 4, mid - 4); ctx.lineTo(p + 4, mid + 4);
-      ctx.moveTo(p + 4, mid - 4); ctx.lineTo(p - 4, mid + 4); ctx.stroke();
-      ctx.lineWidth = 1;
-    } else {
-      ctx.fillStyle = "#90a4ae";
-      ctx.beginPath(); ctx.arc(p, mid, 2.5, 0, 6.3); ctx.fill();
+    const kinds = new Set();
+    let k = j;
+    for (; k < marks.length && k < j + 8; k++) {
+      const i = marks[k];
+      if (Math.round(this.px(this.X(i))) !== p) break;
+      const kind = m.kind[i];
+      if (kinds.has(kind)) continue;
+      kinds.add(kind);
+      this.mark(m.kinds[kind], p, mid);
     }
+    j = this.firstFrom(marks.length, get, this.unpx(p + 0.5), k);
+  }
+};
+
+Timeline.prototype.mark = function (name, p, mid) {
+  const b = this.batch;
+  if (name === "write" || name === "input") {
+    const path = b.fill("#263238");
+    path.moveTo(p - 3, mid + 1); path.lineTo(p + 3, mid + 1); path.lineTo(p, mid - 5);
+    path.closePath();
+  } else if (name === "read" || name === "output") {
+    const path = b.fill("#546e7a");
+    path.moveTo(p - 3, mid - 1); path.lineTo(p + 3, mid - 1); path.lineTo(p, mid + 5);
+    path.closePath();
+  } else if (name === "kill" || name === "error") {
+    const path = b.stroke(name === "kill" ? "#e65100" : "#b71c1c", 2);
+    path.moveTo(p - 4, mid - 4); path.lineTo(p + 4, mid + 4);
+    path.moveTo(p + 4, mid - 4); path.lineTo(p - 4, mid + 4);
+  } else {
+    const path = b.fill("#90a4ae");
+    path.moveTo(p + 2.5, mid); path.arc(p, mid, 2.5, 0, 6.3);
   }
 };
 
@@ -264,35 +335,45 @@ Timeline.prototype.rowOf = function (node) {
   return this.rowY.get("env");
 };
 
+// arrows in view: in each column of ARROW_COL px at most one per pair of rows, then a
+// jump to the next column by binary search
+const ARROW_COL = 4;
 Timeline.prototype.drawArrows = function (top, bottom) {
   const ctx = this.ctx, m = this.view.model, arrows = m.arrows;
   if (!arrows.length) return;
-  const lo = this.firstFrom(arrows.length, (j) => arrows[j].b, this.x0);
-  const seen = new Set();
-  ctx.strokeStyle = "rgba(38, 50, 56, 0.55)";
-  ctx.fillStyle = "rgba(38, 50, 56, 0.7)";
-  ctx.lineWidth = 1;
+  const get = (j) => arrows[j].b;
+  let j = this.firstFrom(arrows.length, get, this.x0, 0);
+  const line = this.batch.stroke("rgba(38, 50, 56, 0.55)", 1);
+  const head = this.batch.fill("rgba(38, 50, 56, 0.7)");
   let drawn = 0;
-  for (let j = lo; j < arrows.length && drawn < 5000; j++) {
-    const a = arrows[j];
-    if (this.X(a.b) > this.x1) break;
-    const r0 = a.from === ENV ? this.rowY.get("env") : this.rowOf(a.from);
-    const r1 = a.to === ENV ? this.rowY.get("env") : this.rowOf(a.to);
-    if (!r0 || !r1 || r0 === r1) continue;
-    if ((r0.y + r0.h < top && r1.y + r1.h < top) || (r0.y > bottom && r1.y > bottom)) continue;
-    const p0 = this.px(this.X(a.a)), p1 = this.px(this.X(a.b));
-    const key = Math.round(p1) + "|" + r0.key + "|" + r1.key;
-    if (seen.has(key)) continue;
-    seen.add(key);
-    const y0 = AXIS + r0.y - top + r0.h / 2, y1 = AXIS + r1.y - top + r1.h / 2;
-    ctx.beginPath();
-    ctx.moveTo(p0, y0);
-    ctx.bezierCurveTo(p0 + 10, y0, p1 - 10, y1, p1, y1);
-    ctx.stroke();
-    const dir = y1 > y0 ? -1 : 1;
-    ctx.beginPath(); ctx.moveTo(p1, y1); ctx.lineTo(p1 - 3, y1 + dir * 6);
-    ctx.lineTo(p1 + 3, y1 + dir * 6); ctx.fill();
-    drawn++;
+  const env = this.rowY.get("env");
+  while (j < arrows.length) {
+    const xb = this.X(arrows[j].b);
+    if (xb > this.x1) break;
+    const col = Math.round(this.px(xb) / ARROW_COL) * ARROW_COL;
+    const pairs = new Set();
+    let k = j;
+    for (; k < arrows.length && k < j + 16; k++) {
+      const a = arrows[k];
+      const p1 = this.px(this.X(a.b));
+      if (Math.round(p1 / ARROW_COL) * ARROW_COL !== col) break;
+      const r0 = a.from === ENV ? env : this.rowOf(a.from);
+      const r1 = a.to === ENV ? env : this.rowOf(a.to);
+      if (!r0 || !r1 || r0 === r1) continue;
+      if ((r0.y + r0.h < top && r1.y + r1.h < top) || (r0.y > bottom && r1.y > bottom)) continue;
+      const pair = r0.key + ">" + r1.key;
+      if (pairs.has(pair)) continue;
+      pairs.add(pair);
+      const p0 = this.px(this.X(a.a));
+      const y0 = AXIS + r0.y - top + r0.h / 2, y1 = AXIS + r1.y - top + r1.h / 2;
+      line.moveTo(p0, y0);
+      line.bezierCurveTo(p0 + 10, y0, p1 - 10, y1, p1, y1);
+      const dir = y1 > y0 ? -1 : 1;
+      head.moveTo(p1, y1); head.lineTo(p1 - 3, y1 + dir * 6); head.lineTo(p1 + 3, y1 + dir * 6);
+      head.closePath();
+      drawn++;
+    }
+    j = this.firstFrom(arrows.length, get, this.unpx(col + ARROW_COL / 2), k);
   }
   this.arrowsDrawn = drawn;
 };

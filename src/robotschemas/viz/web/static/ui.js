@@ -330,6 +330,7 @@ View.prototype.layout = function () {
     prev = row;
   }
   this.rows = rows;
+  this.rowsStamp = (this.rowsStamp || 0) + 1;
   this.contentH = y;
   this.canvas.style.height = this.scroll.clientHeight + "px";
   this.laidOut = this.model.nodes.length;
@@ -355,6 +356,7 @@ View.prototype.select = function (i) {
 View.prototype.selectNode = function (node, jump) {
   this.selNode = node;
   for (const r of this.rows) r.selected = r.node === node;
+  this.rowsStamp++;
   for (const [id, row] of this.rowEls) row.classList.toggle("sel", id === node.id);
   if (jump && !this.cex && node.acts.length) {
     const cur = this.model.actAt(node, this.eventIndex());
