@@ -7,7 +7,9 @@
 4. the paper's algebraic laws are checked against the semantics (a quick pass), and one
    claimed equation is shown to fail with a replayed witness, explained in words;
 5. the behaviour trees of ``examples/bt`` (BehaviorTree.CPP XML) are imported,
-   analysed, and run with Python leaves, one run drawn.
+   analysed, and run with Python leaves, one run drawn;
+6. the robot runs are written as pages for the browser, with a screenshot of each in
+   ``docs/images`` (when headless Chromium is there).
 
 Run with ``python -m robotschemas.demo [OUTDIR]`` (default ``out/``).
 """
@@ -197,6 +199,25 @@ def behaviour_trees(console: Console, examples: str, out: str) -> None:
     show(console, os.path.join(examples, "bt"), os.path.join(out, "bt"))
 
 
+def view(console: Console, out: str) -> None:
+    """The robot examples' pages for the browser, and their screenshots in docs/images."""
+    try:
+        from .kernel import demo as kdemo
+    except ImportError:
+        return
+    console.rule("[bold]6. The runs in the browser (rs view)")
+    began = time.perf_counter()
+    images = os.path.join(os.path.dirname(_examples_dir()), "docs", "images")
+    pages, note = kdemo.write_pages(os.path.join(out, "view"), images)
+    console.print(f"wrote {len(pages)} pages into {os.path.join(out, 'view')}/ "
+                  f"({time.perf_counter() - began:.1f} s); open one in a browser, e.g. "
+                  f"{pages[0] if pages else ''}")
+    if note:
+        console.print(f"[yellow]note:[/] {note}; the pages are written all the same")
+    else:
+        console.print(f"screenshots of each page in {images}/view-*.png")
+
+
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     out = args[0] if args else "out"
@@ -208,6 +229,7 @@ def main(argv: list[str] | None = None) -> int:
     kernel(console, out)
     algebra(console)
     behaviour_trees(console, examples, out)
+    view(console, out)
     console.rule(f"done in {time.perf_counter() - began:.0f} s; pictures in {out}/")
     return 0
 

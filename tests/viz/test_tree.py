@@ -12,7 +12,13 @@ from robotschemas.loader import parse_text, resolve_target
 from robotschemas.strategies import closed_terms
 from robotschemas.syntax.interface import term_interface
 from robotschemas.syntax.printer import format_term
-from robotschemas.viz.web.tree import TreeNode, instance_tree, match_steps, plan_tree
+from robotschemas.viz.web.tree import (
+    TreeNode,
+    activations,
+    instance_tree,
+    match_steps,
+    plan_tree,
+)
 
 from .helpers import example_run, example_tree
 
@@ -24,17 +30,36 @@ def tree_of(src: str, name: str, **options: object) -> tuple[list[TreeNode], lis
 
 
 def unplaced(nodes: list[TreeNode], events: list[dict]) -> list[dict]:
-    """Creations whose place (site, enclosing site) no node of the tree has."""
-    keys = {(n.site, n.psite) for n in nodes if n.site is not None}
-    site_of: dict[int, int] = {}
-    missing = []
-    for e in events:
-        if e["kind"] == "create":
-            site_of[e["id"]] = e["site"]
-            key = (e["site"], site_of.get(e["parent"]) if e["parent"] is not None else None)
-            if key not in keys:
-                missing.append(e)
+    """Creations that no node of the tree has; and every one that a node has is in the
+    right place: the sites of its enclosing instances are those of the node's
+    enclosing instance nodes (recursive copies stand for their alias)."""
+    node_of, missing = activations(nodes, events)
+    creates = {e["id"]: e for e in events if e["kind"] == "create"}
+    for pid, found in node_of.items():
+        chain = []
+        up = creates[pid]["parent"]
+        while up is not None:
+            chain.append(creates[up]["site"])
+            up = creates[up]["parent"]
+        for nid in found:
+            assert nodes[nid].site == creates[pid]["site"]
+            mine = []
+            at = nodes[nid].up
+            while at is not None:
+                mine.append(nodes[at].site)
+                at = nodes[at].up
+            # a node below a recursive copy stands for every deeper level of it
+            assert chain[:len(mine)] == mine or _recursive(nodes, nid), (creates[pid], nid)
     return missing
+
+
+def _recursive(nodes: list[TreeNode], nid: int) -> bool:
+    at = nodes[nid].up
+    while at is not None:
+        if any(n.alias == at for n in nodes):
+            return True
+        at = nodes[at].up
+    return False
 
 
 @pytest.mark.parametrize("name", [ex.name for ex in EXAMPLES])
@@ -65,7 +90,7 @@ def test_the_tree_has_operators_and_the_bodies_of_definitions() -> None:
         ("def", "Servo", None), ("op", "##", 0), ("inst", "Settled[1, 0.005]", 1),
         ("def", "Joint[1]", 1), ("asm", "[ ]", 3), ("inst", "Jpos[i]()(x)", 4),
         ("inst", "Jset(s, x)(u)", 4), ("inst", "Jmot[i](u)()", 4)]
-    assert [n.psite for n in nodes] == [None, 0, 0, 0, 2, 2, 2, 2]
+    assert [n.up for n in nodes] == [None, 0, 0, 0, 3, 3, 3, 3]
 
 
 def test_one_shared_si_is_one_place_for_both_of_its_terms() -> None:
@@ -90,14 +115,31 @@ def test_equal_texts_in_two_bodies_get_each_their_place() -> None:
     model, term = resolve_target(parse_text(src), "T", None, results=True)
     nodes, sites = plan_tree(model, term, r.trace.sites), r.trace.sites
     assert unplaced(nodes, r.trace.events()) == []
-    delays = {sites[n.psite]: n.site for n in nodes
-              if n.label == "DELAY[1]" and n.psite is not None}
+    delays = {nodes[n.up].label: n.site for n in nodes
+              if n.label == "DELAY[1]" and n.up is not None}
     assert set(delays) == {"P", "Q"} and delays["P"] != delays["Q"]
     # each DELAY[1] was created inside the instance of its own definition
     site_of = {e["id"]: e["site"] for e in r.trace.of_kind("create")}
     for e in r.trace.of_kind("create"):
         if e["label"] == "DELAY[1]":
             assert e["site"] == delays[sites[site_of[e["parent"]]]]
+
+
+def test_each_use_of_a_definition_has_its_own_runs() -> None:
+    # Acquire (11): Fetch is used for a cup, a box and a ball; the Locate under each
+    # Fetch node runs only inside that Fetch
+    nodes = example_tree("acquire")
+    _, r = example_run("acquire")
+    node_of, missing = activations(nodes, r.trace.events())
+    assert missing == []
+    labels = {e["id"]: e["label"] for e in r.trace.of_kind("create")}
+    parents = {e["id"]: e["parent"] for e in r.trace.of_kind("create")}
+    for pid, found in node_of.items():
+        if labels[pid].startswith("Locate"):
+            fetch = parents[parents[pid]]  # Locate <- Acquire <- Fetch
+            for nid in found:
+                owner = nodes[nodes[nid].up].up
+                assert nodes[owner].label == labels[fetch]
 
 
 def test_recursion_is_expanded_once_below_itself() -> None:

@@ -16,7 +16,8 @@ from typing import Any
 from ..errors import RSError
 from .run import RunResult, run_file
 
-__all__ = ["EXAMPLES", "Example", "examples_dir", "main", "run_example", "run_examples"]
+__all__ = ["EXAMPLES", "Example", "examples_dir", "main", "run_example", "run_examples",
+           "write_pages"]
 
 Signals = dict[str, list[tuple[float, float]]]
 
@@ -118,6 +119,37 @@ def run_examples(outdir: str | Path, *, names: Sequence[str] | None = None,
                           f" (seed {ex.seed}) - {ex.about}")
         results.append((ex.name, r.status, r.time, r.events))
     return results
+
+
+def write_pages(outdir: str | Path, images: str | Path | None = None, *,
+                names: Sequence[str] | None = None, folder: Path | None = None
+                ) -> tuple[list[Path], str]:
+    """Write each example's page for the browser (``rs view``) into ``outdir``; with
+    ``images``, also a screenshot of each (``view-NAME.png``) taken in headless
+    Chromium.  Returns the pages and a note (why there are no screenshots, if not)."""
+    from ..viz.web.browser import browser_missing, screenshots
+    from ..viz.web.page import trace_page, write_page
+
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    folder = folder or examples_dir()
+    pages: list[Path] = []
+    for ex in EXAMPLES:
+        if names is not None and ex.name not in names:
+            continue
+        r = run_example(ex, folder)
+        page = out / f"{ex.name}.html"
+        write_page(page, trace_page(r.trace, program=str(folder / ex.plan)))
+        pages.append(page)
+    if images is None:
+        return pages, ""
+    missing = browser_missing()
+    if missing is not None:
+        return pages, f"no screenshots: headless chromium {missing}"
+    shots = Path(images)
+    shots.mkdir(parents=True, exist_ok=True)
+    screenshots([(p, shots / f"view-{p.stem}.png") for p in pages])
+    return pages, ""
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -25,7 +25,7 @@ from typing import Any
 
 from ...errors import RSError
 
-__all__ = ["FLAGS", "browser_missing", "chromium", "screenshot"]
+__all__ = ["FLAGS", "browser_missing", "chromium", "screenshots"]
 
 #: switches for a headless Chromium that contacts no host unless a page asks it to
 FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -91,13 +91,14 @@ def chromium(width: int = 1400, height: int = 900, *, logs: bool = False,
         shutil.rmtree(profile, ignore_errors=True)
 
 
-def screenshot(page: str | Path, png: str | Path, *, width: int = 1400,
-               height: int = 900) -> None:
-    """Open the HTML file ``page`` and save what the browser shows as ``png``."""
+def screenshots(pages: list[tuple[str | Path, str | Path]], *, width: int = 1400,
+                height: int = 900) -> None:
+    """Open each HTML file of ``(page, png)`` and save what the browser shows as png."""
     from selenium.webdriver.support.ui import WebDriverWait
 
     with chromium(width, height) as driver:
-        driver.get(Path(page).resolve().as_uri())
-        WebDriverWait(driver, 30).until(
-            lambda d: d.execute_script("return !!(window.RSVIEW && window.RSVIEW.ready)"))
-        driver.save_screenshot(str(png))
+        for page, png in pages:
+            driver.get(Path(page).resolve().as_uri())
+            WebDriverWait(driver, 30).until(
+                lambda d: d.execute_script("return !!(window.RSVIEW && window.RSVIEW.ready)"))
+            driver.save_screenshot(str(png))

@@ -34,7 +34,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from .tree import TreeNode, plan_tree
+from .tree import TreeNode, activations, plan_tree
 
 __all__ = ["ViewState", "cex_event_index", "end_status", "plan_tree", "state_at"]
 
@@ -62,12 +62,8 @@ def end_status(status: str, cause: str, run_status: str) -> str:
 def state_at(events: list[dict[str, Any]], nodes: list[TreeNode], index: int,
              run_status: str) -> ViewState:
     """The statuses, port values and bindings after ``events[index]``."""
-    by_key: dict[tuple[int, int | None], list[int]] = {}
-    for n in nodes:
-        if n.site is not None:
-            by_key.setdefault((n.site, n.psite), []).append(n.id)
+    node_of, _ = activations(nodes, events[:index + 1])
     site_of: dict[int, int] = {}
-    node_of: dict[int, list[int]] = {}
     running: dict[int, int] = {}
     status: dict[int, str] = {n.id: "not-started" for n in nodes if n.site is not None}
     ports: dict[str, Any] = {}
@@ -78,10 +74,7 @@ def state_at(events: list[dict[str, Any]], nodes: list[TreeNode], index: int,
         t = float(e["t"])
         if kind == "create":
             site_of[e["id"]] = int(e["site"])
-            parent = e.get("parent")
-            key = (int(e["site"]), site_of.get(parent) if parent is not None else None)
-            ids = node_of[e["id"]] = by_key.get(key, [])
-            for nid in ids:
+            for nid in node_of[e["id"]]:
                 running[nid] = running.get(nid, 0) + 1
                 status[nid] = "running"
         elif kind == "end":

@@ -4,9 +4,9 @@ A kernel trace names, for every process it creates, the *site* it comes from (an
 into the header's ``sites``: the text of one instance or primitive of the plan) and the
 enclosing instance (``parent``).  Operators are not recorded.  The tree is made from
 the program's term, with the body of every defined schema under its instance, and each
-instance or primitive node gets the site whose text it has; the node's activations are
-then the created processes with that site whose enclosing instance comes from the
-node's enclosing instance node (its ``psite``).
+instance or primitive node gets the site whose text it has.  A created process belongs
+to the nodes with its site inside the node of its enclosing instance (``up``; at top
+level, those outside every instance node): see :func:`activations`.
 
 Sites are matched by their text, in the order the plan's compiler allocates them: the
 body of a definition comes after the site of its first instance, and the places of one
@@ -23,7 +23,7 @@ Examples
 >>> prog = parse_text("port a, b\\nT = IN[a]<v> : OUT[b, v] ; IN[a]<w>")
 >>> model, term = resolve_target(prog, "T", None)
 >>> nodes = plan_tree(model, term, ["T", "IN[a]<v>", "OUT[b, v]", "IN[a]<w>"])
->>> [(n.label, n.site, n.psite) for n in nodes]
+>>> [(n.label, n.site, n.up) for n in nodes]
 [('T', 0, None), (';', None, 0), (':', None, 0), ('IN[a]<v>', 1, 0), ('OUT[b, v]', 2, 0), \
 ('IN[a]<w>', 3, 0)]
 """
@@ -38,7 +38,8 @@ from ...syntax.interface import is_concurrent, term_interface
 from ...syntax.model import Model
 from ...syntax.printer import format_term
 
-__all__ = ["MAX_NODES", "TreeNode", "instance_tree", "match_steps", "plan_tree", "site_text"]
+__all__ = ["MAX_NODES", "TreeNode", "activations", "instance_tree", "match_steps", "plan_tree",
+           "site_text"]
 
 #: the tree stops expanding definition bodies past this many nodes (the page then adds
 #: the places it meets in the trace as they come)
@@ -56,7 +57,9 @@ class TreeNode:
     ``prim`` (a primitive), ``inst`` (an instance of a basic schema or automaton) or
     ``def`` (an instance of a defined schema, with its body below it).  ``site`` is the
     trace's place of a ``prim``/``inst``/``def`` node (None: not matched, or an
-    operator); ``psite`` the site of the enclosing ``def`` node (None at top level).
+    operator); ``up`` the id of the enclosing ``def`` node (None at top level).  A
+    ``def`` node of a recursive call that is not expanded again has as ``alias`` the
+    node above it whose body stands for its own.
     """
 
     id: int
@@ -65,9 +68,10 @@ class TreeNode:
     label: str
     text: str
     site: int | None = None
-    psite: int | None = None
+    up: int | None = None
     note: str = ""
     results: tuple[str, ...] = ()  # the names an instance or primitive binds
+    alias: int | None = None
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -213,8 +217,8 @@ def plan_tree(model: Model, term: A.Term, sites: list[str]) -> list[TreeNode]:
     _assign(term, "", None, where, set())
     nodes: list[TreeNode] = []
 
-    def add(t: A.Term, body: str, path: Path, parent: int | None, psite: int | None,
-            open_bodies: frozenset[tuple[str, int | None]]) -> None:
+    def add(t: A.Term, body: str, path: Path, parent: int | None, up: int | None,
+            open_bodies: dict[tuple[str, int | None], int]) -> None:
         if len(nodes) >= MAX_NODES:
             return
         nid = len(nodes)
@@ -224,12 +228,13 @@ def plan_tree(model: Model, term: A.Term, sites: list[str]) -> list[TreeNode]:
             inner = _body(model, t)
             kind = "prim" if isinstance(t, A.Primitive) else ("def" if inner else "inst")
             key = (inner[0], site) if inner else None
-            note = "recursive: its runs below show in the copy above" \
-                if key is not None and key in open_bodies else ""
-            nodes.append(TreeNode(nid, parent, kind, text, text, site, psite, note,
-                                  tuple(t.results)))
-            if inner is not None and key is not None and not note:
-                add(inner[1], inner[0], (), nid, site, open_bodies | {key})
+            alias = open_bodies.get(key) if key is not None else None
+            note = "recursive: its runs below show in the copy above" if alias is not None \
+                else ""
+            nodes.append(TreeNode(nid, parent, kind, text, text, site, up, note,
+                                  tuple(t.results), alias))
+            if inner is not None and key is not None and alias is None:
+                add(inner[1], inner[0], (), nid, nid, {**open_bodies, key: nid})
             return
         if isinstance(t, A.Compose):
             label, kind = t.op, "op"
@@ -238,37 +243,62 @@ def plan_tree(model: Model, term: A.Term, sites: list[str]) -> list[TreeNode]:
             kind = "asm" if isinstance(t, A.Assemblage) else "net"
             label = "[ ]" if kind == "asm" else "( , )"
             note = "assemblage" if kind == "asm" else "network"
-        nodes.append(TreeNode(nid, parent, kind, label, text, None, psite, note))
+        nodes.append(TreeNode(nid, parent, kind, label, text, None, up, note))
         for i, child in enumerate(_children(t)):
-            add(child, body, (*path, i), nid, psite, open_bodies)
+            add(child, body, (*path, i), nid, up, open_bodies)
 
-    add(term, "", (), None, None, frozenset())
+    add(term, "", (), None, None, {})
     return nodes
+
+
+def activations(nodes: list[TreeNode], events: list[dict[str, Any]]
+                ) -> tuple[dict[int, list[int]], list[dict[str, Any]]]:
+    """The nodes of every created process (by its id), and the creations that no node
+    has: a process belongs to the nodes with its site inside the nodes of its parent
+    (a recursive call's node stands for the copy it aliases)."""
+    by_key: dict[tuple[int | None, int], list[int]] = {}
+    for n in nodes:
+        if n.site is not None:
+            by_key.setdefault((n.up, n.site), []).append(n.id)
+    node_of: dict[int, list[int]] = {}
+    missing: list[dict[str, Any]] = []
+    for e in events:
+        if e.get("kind") != "create":
+            continue
+        parent = e.get("parent")
+        site = int(e.get("site", -1))
+        if parent is None or parent not in node_of:
+            found = by_key.get((None, site), [])
+        else:
+            found = []
+            for up in node_of[parent]:
+                here = nodes[up].alias if nodes[up].alias is not None else up
+                found += [x for x in by_key.get((here, site), []) if x not in found]
+        node_of[e["id"]] = found
+        if not found:
+            missing.append(e)
+    return node_of, missing
 
 
 def instance_tree(events: list[dict[str, Any]], sites: list[str]) -> list[TreeNode]:
     """The tree when the program is not at hand: one node per place that the trace
-    creates processes at, under the node of its enclosing instance's place."""
+    creates processes at, under the node of its enclosing instance."""
     nodes: list[TreeNode] = []
-    key_of: dict[tuple[int, int | None], int] = {}
-    first_of_site: dict[int, int] = {}
-    site_of: dict[int, int] = {}
+    key_of: dict[tuple[int | None, int], int] = {}
+    node_of: dict[int, int] = {}
     for e in events:
         if e.get("kind") != "create":
             continue
         site = int(e.get("site", -1))
         parent = e.get("parent")
-        psite = site_of.get(parent) if parent is not None else None
-        site_of[e["id"]] = site
-        key = (site, psite)
-        if key in key_of:
-            continue
-        up = first_of_site.get(psite) if psite is not None else None
-        text = sites[site] if 0 <= site < len(sites) else str(e.get("label", e.get("name")))
-        nid = len(nodes)
-        nodes.append(TreeNode(nid, up, "inst", text, text, site, psite))
-        key_of[key] = nid
-        first_of_site.setdefault(site, nid)
+        up = node_of.get(parent) if parent is not None else None
+        key = (up, site)
+        if key not in key_of:
+            text = sites[site] if 0 <= site < len(sites) else str(e.get("label",
+                                                                          e.get("name")))
+            key_of[key] = len(nodes)
+            nodes.append(TreeNode(len(nodes), up, "inst", text, text, site, up))
+        node_of[e["id"]] = key_of[key]
     return nodes
 
 

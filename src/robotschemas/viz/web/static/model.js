@@ -46,7 +46,6 @@ function RunModel(data) {
   this.extra = new Map();
   this.nodes = [];
   this.byKey = new Map();
-  this.firstOfSite = new Map();
   this.roots = [];
   this.inst = new Map();
   this.ports = new Map();
@@ -80,24 +79,36 @@ RunModel.prototype.addNode = function (nd) {
     node.parent = null;
     this.roots.push(node);
   }
+  if (node.up === undefined) node.up = null;
+  if (node.alias === undefined) node.alias = null;
   if (node.site !== null && node.site !== undefined) {
-    const key = node.site + ":" + node.psite;
+    const key = (node.up === null ? "top" : node.up) + ":" + node.site;
     if (!this.byKey.has(key)) this.byKey.set(key, []);
     this.byKey.get(key).push(node);
-    if (!this.firstOfSite.has(node.site)) this.firstOfSite.set(node.site, node);
   }
   return node;
 };
 
-// a place the tree did not have: under the node of its enclosing instance's place
-RunModel.prototype.placeNode = function (site, psite, label) {
+// a place the tree did not have: under the node of its enclosing instance
+RunModel.prototype.placeNode = function (site, up, label) {
   const sites = this.header.sites || [];
   const text = site >= 0 && site < sites.length ? String(sites[site]) : label;
-  const up = psite === null ? null : this.firstOfSite.get(psite);
   return this.addNode({
-    parent: up ? up.id : null, kind: "inst", label: text, text: text, site: site,
-    psite: psite, note: "placed from the trace",
+    parent: up, kind: "inst", label: text, text: text, site: site, up: up,
+    note: "placed from the trace",
   });
+};
+
+// the nodes of a process created at `site` inside the process `up` (null: at top
+// level), as tree.activations says: those with that site inside up's nodes
+RunModel.prototype.nodesFor = function (site, up) {
+  if (!up) return this.byKey.get("top:" + site) || [];
+  const out = [];
+  for (const n of up.nodes) {
+    const here = n.alias === null ? n.id : n.alias;
+    for (const x of this.byKey.get(here + ":" + site) || []) if (out.indexOf(x) < 0) out.push(x);
+  }
+  return out;
 };
 
 RunModel.prototype.f = function (i, name) {
@@ -159,10 +170,12 @@ RunModel.prototype.apply = function (i) {
   if (t > this.endTime) this.endTime = t;
   if (kind === "create") {
     const id = this.f(i, "id"), site = this.f(i, "site"), parent = this.f(i, "parent");
-    const up = parent >= 0 ? this.inst.get(parent) : null;
-    const psite = up ? up.site : null;
-    let nodes = this.byKey.get(site + ":" + psite);
-    if (!nodes) nodes = [this.placeNode(site, psite, String(this.v(i, "label")))];
+    const up = parent >= 0 ? this.inst.get(parent) || null : null;
+    let nodes = this.nodesFor(site, up);
+    if (!nodes.length) {
+      const where = up && up.nodes.length ? up.nodes[0].id : null;
+      nodes = [this.placeNode(site, where, String(this.v(i, "label")))];
+    }
     const act = { id: id, i: i, e: -1, site: site, nodes: nodes, label: this.v(i, "label"),
       name: this.v(i, "name"), args: this.v(i, "args"), status: null, cause: null,
       bindings: null, error: -1, lane: 0, up: up };
