@@ -149,3 +149,13 @@ def test_run_realtime_serve_streams_the_run_live(plan: Path) -> None:
     finally:
         proc.kill()
         proc.wait(10)
+
+
+def test_the_demo_writes_every_examples_page(tmp_path: Path) -> None:
+    from robotschemas.kernel.demo import EXAMPLES, write_pages
+
+    pages, note = write_pages(tmp_path / "view", None, names=["alarm", "machine-24"])
+    assert [p.name for p in pages] == ["machine-24.html", "alarm.html"] and note == ""
+    data = page_data(pages[1])
+    assert data["title"].startswith("Alarm (examples/robots/alarm.rs, seed 0): (37)")
+    assert {e.name for e in EXAMPLES} >= {p.stem for p in pages}

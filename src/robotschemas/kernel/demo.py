@@ -139,7 +139,8 @@ def write_pages(outdir: str | Path, images: str | Path | None = None, *,
             continue
         r = run_example(ex, folder)
         page = out / f"{ex.name}.html"
-        write_page(page, trace_page(r.trace, program=str(folder / ex.plan)))
+        title = f"{ex.definition} (examples/robots/{ex.plan}, seed {ex.seed}): {ex.about}"
+        write_page(page, trace_page(r.trace, program=str(folder / ex.plan), title=title))
         pages.append(page)
     if images is None:
         return pages, ""

@@ -90,15 +90,16 @@ def page_html(data: dict[str, Any]) -> str:
 
 
 def trace_data(trace: Trace, *, trace_path: str | None = None, program: str | None = None,
-               source: PlanSource | None = None) -> dict[str, Any]:
+               source: PlanSource | None = None, title: str = "") -> dict[str, Any]:
     """The page's data for ``trace``; the plan tree comes from ``source``, or from the
     program file ``program``, or from the file the trace names (see
-    :func:`~robotschemas.viz.web.data.find_program`)."""
+    :func:`~robotschemas.viz.web.data.find_program`); ``title`` heads the page (by
+    default the definition or term and the program's path)."""
     if source is None:
         source = find_program(trace.header, trace_path, program)
     events = trace.events()
     tree, note = tree_for(trace.header, events, source)
-    return run_data(trace, tree, note=note)
+    return run_data(trace, tree, note=note, title=title)
 
 
 def trace_page(trace: Trace, **options: Any) -> str:
