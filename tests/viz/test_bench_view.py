@@ -36,7 +36,9 @@ def test_the_benchmark_measures_in_the_browser(bench: object,
     lines = out.splitlines()
     assert lines[1].split() == ["events", "page", "kB", "build", "s", "first", "render",
                                 "ms", "timeline", "svg", "kB", "timeline", "s"]
-    events, size, build, render, svg, picture = lines[2].split()
-    assert 2000 <= int(events) < 2100 and float(render) > 0 and float(picture) > 0
+    figures = [float(x.replace(",", "")) for x in lines[2].split()]
+    events, size, build, render, svg, picture = figures
+    assert 2000 <= events < 2100 and size > 10 and build > 0 and render > 0
+    assert svg > 10 and picture > 0
     assert lines[3].startswith(f"scrubbing at {int(events):,} events: ")
     assert lines[3].endswith("target 100 ms: PASS")
