@@ -366,3 +366,62 @@ def test_the_page_and_python_agree_on_generated_runs(driver: Any, tmp_path: Path
         assert got["ports"] == want.ports, (src, i)
         assert {int(k): v for k, v in got["bindings"].items()} == want.bindings, (src, i)
     assert console_errors(driver) == []
+
+
+def test_collapsing_a_composite_hides_its_lanes(driver: Any, tmp_path: Path) -> None:
+    open_page(driver, example_page("servo", tmp_path).as_uri())
+    nodes = example_tree("servo")
+    joint = next(n for n in nodes if n.label == "Joint[1]")
+    inside = {n.id for n in nodes if n.up == joint.id}
+    lanes = {lane["node"] for lane in driver.execute_script("return RSVIEW.lanes()")}
+    assert inside <= lanes
+    driver.find_element("css selector", f'.row[data-node="{joint.id}"] .tw').click()
+    lanes = {lane["node"] for lane in driver.execute_script("return RSVIEW.lanes()")}
+    assert joint.id in lanes and not inside & lanes
+    assert set(rows(driver)) == {str(i) for i in lanes} | {"env"}
+    driver.find_element("css selector", f'.row[data-node="{joint.id}"] .tw').click()
+    assert inside <= {lane["node"] for lane in driver.execute_script("return RSVIEW.lanes()")}
+
+
+def test_errors_show_in_the_header_with_their_traceback(driver: Any, tmp_path: Path) -> None:
+    (tmp_path / "p.rs").write_text("schema Boom\nT = Boom ; DELAY[1]\n")
+    (tmp_path / "p.py").write_text(
+        "from robotschemas.kernel import schema\n\n@schema\nasync def Boom(ctx):\n"
+        "    raise ValueError('the gripper is jammed')\n")
+    from robotschemas.cli.main import main
+
+    page = tmp_path / "p.html"
+    assert main(["run", str(tmp_path / "p.rs"), "T", "--schemas", str(tmp_path / "p.py"),
+                 "--html", str(page)]) == 0
+    open_page(driver, page.as_uri())
+    (summary,) = driver.find_elements("css selector", "#errors details.error summary")
+    assert summary.text == ("error in Boom #2 at t=0: ValueError: the gripper is jammed")
+    trace_text = driver.execute_script(
+        "return document.querySelector('#errors details.error pre').textContent")
+    assert "Traceback" in trace_text and "raise ValueError('the gripper is jammed')" in \
+        trace_text
+    boom = next(v for v in rows(driver).values() if v["label"] == "Boom")
+    assert boom["status"] == "abort"
+    assert console_errors(driver) == []
+
+
+def test_a_distributed_runs_nodes_show_and_can_be_searched(driver: Any,
+                                                          tmp_path: Path) -> None:
+    from robotschemas.kernel import Trace
+
+    ex, r = example_run("machine-25")
+    events = [dict(e, node="arm" if e.get("name") == "Light" else "cell")
+              for e in r.trace.events()]
+    trace = Trace(r.trace.header, events=events)
+    page = tmp_path / "d.html"
+    write_page(page, trace_page(trace, program=str(ROBOTS / ex.plan)))
+    open_page(driver, page.as_uri())
+    where = driver.execute_script(
+        "return Object.fromEntries([...document.querySelectorAll('#rows .row[data-node]')]"
+        ".map(r => [r.querySelector('.lbl').textContent, r.querySelector('.where') ? "
+        "r.querySelector('.where').textContent : '']))")
+    assert where["Light"] == "@arm" and where["Button<t>"] == "@cell"
+    driver.find_element("id", "search").send_keys("arm")
+    assert [v["label"] for v in rows(driver).values() if "match" in v["cls"].split()] == [
+        "Light"]
+    assert console_errors(driver) == []
