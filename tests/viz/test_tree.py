@@ -20,7 +20,7 @@ from robotschemas.viz.web.tree import (
     plan_tree,
 )
 
-from .helpers import example_run, example_tree
+from .helpers import ROBOTS, example_run, example_tree
 
 
 def tree_of(src: str, name: str, **options: object) -> tuple[list[TreeNode], list[dict]]:
@@ -188,3 +188,23 @@ def test_generated_plans_place_every_creation(p: object, q: object, t: object, o
     nodes, events = tree_of(src, "T", inputs=inputs, seed=seed, until=6, max_events=20_000,
                             max_instant_steps=20_000)
     assert unplaced(nodes, events) == []
+
+
+def test_places_that_do_not_match_are_not_guessed() -> None:
+    from robotschemas.viz.web.data import PlanSource, tree_for
+    from robotschemas.viz.web.tree import PlacesUnknown
+
+    ex, r = example_run("machine-24")
+    model, term = resolve_target(parse_text((ROBOTS / ex.plan).read_text()), ex.definition,
+                                 None, results=True)
+    with pytest.raises(PlacesUnknown):
+        plan_tree(model, term, [*r.trace.sites, "Extra"])
+    # a trace without places (a counterexample) gets the plan with no sites at all
+    assert {n.site for n in plan_tree(model, term, None)} == {None}
+    header = dict(r.trace.header, sites=["Machine24", "Light", "Button", "DELAY[t]"])
+    nodes, note = tree_for(header, r.trace.events(), PlanSource(
+        str(ROBOTS / ex.plan), (ROBOTS / ex.plan).read_text()))
+    assert note.startswith("the program could not be used (the plan's places are not")
+    # the places the trace names, under its own (edited) texts
+    assert len(nodes) == 4 and all(n.kind == "inst" for n in nodes)
+    assert [n.label for n in nodes] == [header["sites"][n.site] for n in nodes]

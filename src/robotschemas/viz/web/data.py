@@ -147,7 +147,8 @@ def tree_for(header: dict[str, Any], events: list[dict[str, Any]],
     could not be used and the tree shows only the places the trace names)."""
     from ...loader import read_source, resolve_target
 
-    sites = [str(s) for s in header.get("sites") or []]
+    recorded = header.get("sites")
+    sites = [str(s) for s in recorded] if isinstance(recorded, list) else None
     if source.program is not None or (source.text is not None and source.path is not None):
         try:
             prog = source.program
@@ -164,8 +165,8 @@ def tree_for(header: dict[str, Any], events: list[dict[str, Any]],
                 raise RSError("the trace names no definition or term")
             return plan_tree(model, target, sites), ""
         except RSError as e:
-            return instance_tree(events, sites), f"the program could not be used ({e})"
-    return instance_tree(events, sites), source.note
+            return instance_tree(events, sites or []), f"the program could not be used ({e})"
+    return instance_tree(events, sites or []), source.note
 
 
 def run_data(trace: Trace, tree: list[TreeNode], *, note: str = "",

@@ -227,7 +227,7 @@ class LiveServer:
                  *, port: int = 0, title: str = "", note: str = "") -> None:
         self.header = dict(header, status="running")
         self.make_tree = tree
-        self.tree: list[TreeNode] = tree(list(self.header.get("sites") or []))
+        self.tree: list[TreeNode] = []
         self.title = title
         self.note = note
         self.stream = LiveStream()
@@ -263,7 +263,10 @@ class LiveServer:
         sites = list(getattr(plan, "sites", []) or [])
         self.header.update(sites=sites, ins=list(getattr(plan, "ins", ())),
                            outs=list(getattr(plan, "outs", ())))
-        self.tree = self.make_tree(sites)
+        try:
+            self.tree = self.make_tree(sites)
+        except RSError:  # places not matched: the page places them as they come
+            self.tree = []
         self._kernel = k
         self._running = True
         self._poller = threading.Thread(target=self._poll, name="rs-view-live", daemon=True)

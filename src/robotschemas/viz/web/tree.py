@@ -8,14 +8,13 @@ instance or primitive node gets the site whose text it has.  A created process b
 to the nodes with its site inside the node of its enclosing instance (``up``; at top
 level, those outside every instance node): see :func:`activations`.
 
-Sites are matched by their text, in the order the plan's compiler allocates them: the
-body of a definition comes after the site of its first instance, and the places of one
-body are taken left to right.  Where a term is one SI by Definition 7 (it occurs in
-two flattened components of one concurrent scope, with its ports on the components
-that hold it), every node of that term in the scope gets the one site.  A defined
-schema used inside its own body (recursion) is expanded once more below itself;
-deeper levels show in that copy.  A creation that no node matches (the page's script
-checks every one) gets a node of its own under its enclosing instance's node.
+The sites are found by lowering the term as both engines do and allocating them in
+the kernel's order (checked against the trace's list: a plan that has changed since
+is not matched, and the page then shows only the places the trace names).  Terms
+that are one SI by Definition 7 get the one site.  A defined schema used inside its
+own body (recursion) is expanded once more below itself; deeper levels show in that
+copy.  A creation that no node matches (the page's script checks every one) gets a
+node of its own under its enclosing instance's node.
 
 Examples
 --------
@@ -33,13 +32,14 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Any
 
+from ...errors import RSError
 from ...syntax import ast as A
-from ...syntax.interface import is_concurrent, term_interface
+from ...syntax.interface import is_concurrent
 from ...syntax.model import Model
 from ...syntax.printer import format_term
 
-__all__ = ["MAX_NODES", "TreeNode", "activations", "instance_tree", "match_steps", "plan_tree",
-           "site_text"]
+__all__ = ["MAX_NODES", "PlacesUnknown", "TreeNode", "activations", "instance_tree",
+           "match_steps", "plan_tree", "site_text"]
 
 #: the tree stops expanding definition bodies past this many nodes (the page then adds
 #: the places it meets in the trace as they come)
@@ -107,124 +107,84 @@ def _body(model: Model, t: A.Term) -> tuple[str, A.Term] | None:
     return t.name, info.body
 
 
-Path = tuple[int, ...]
+class PlacesUnknown(RSError):
+    """The plan's places cannot be matched to the trace's sites."""
 
 
-def _key(t: A.Instance | A.Primitive) -> str:
-    """The text of a place as one SI of Definition 7 names it: a primitive without its
-    label and with its results renamed ``__r0, ...`` (an instance's site text has
-    neither anyway)."""
-    if isinstance(t, A.Primitive):
-        return format_term(A.Primitive(t.name, t.args, tuple(
-            f"__r{i}" for i in range(len(t.results)))))
-    return site_text(t)
+def _lowered(model: Model, term: A.Term) -> tuple[Any, Any]:
+    """The plan lowered as both engines lower it (one pass, ``semantics/lower.py``)."""
+    from ...semantics import lower as L
+    from ...syntax.check import bound_names
+
+    low = L.Lowering(model)
+    return low, low.lower(term, frozenset(bound_names(term)))
 
 
-class _Scope:
-    """A concurrent scope of Definition 7 and the places that are one SI in it."""
+def _allocate(low: Any, root: Any) -> tuple[dict[int, int], list[str], dict[int, Any]]:
+    """The site of every lowered leaf and instance (by ``id``), in the order the
+    kernel's plan builder allocates them: a part's own site, then (the first time) the
+    body of its definition; the components of a composite left to right, then the
+    shared terms of its Definition 7 scope.  Also the texts in that order, and the
+    scopes by id."""
+    from ...semantics import lower as L
 
-    def __init__(self, model: Model, node: A.Term) -> None:
-        flat: list[tuple[int, A.Term]] = []
-
-        def flatten(t: A.Term, direct: int) -> None:
-            if is_concurrent(t):
-                for c in _children(t):
-                    flatten(c, direct)
-            else:
-                flat.append((direct, t))
-
-        comps = _children(node)
-        for d, c in enumerate(comps):
-            flatten(c, d)
-        seen: dict[str, set[int]] = {}
-        fits: dict[str, bool] = {}
-        for fi, (d, c) in enumerate(flat):
-            for leaf in A.subterms(c):
-                if isinstance(leaf, A.Instance | A.Primitive):
-                    k = _key(leaf)
-                    seen.setdefault(k, set()).add(fi)
-                    fits[k] = fits.get(k, True) and _fits(model, leaf, comps[d])
-        #: the keys that are one SI here (in two flattened components, ports on them)
-        self.shared = {k for k, where in seen.items() if len(where) > 1 and fits[k]}
-        self.site: dict[str, int | None] = {}
-
-
-def _fits(model: Model, t: A.Term, component: A.Term) -> bool:
-    """Whether the ports of ``t`` are ports of ``component`` (else a connection or an
-    assemblage inside it takes them, and Definition 7 is not applied)."""
-    inner = term_interface(t, model, strict=False)
-    outer = term_interface(component, model, strict=False)
-    return set(inner.ins) <= set(outer.ins) and set(inner.outs) <= set(outer.outs)
-
-
-class _Sites:
-    """Which site each place of each body has (by text, in allocation order)."""
-
-    def __init__(self, model: Model, sites: list[str]) -> None:
-        self.model = model
-        self.by_text: dict[str, list[int]] = {}
-        for i, text in enumerate(sites):
-            self.by_text.setdefault(text, []).append(i)
-        self.taken: set[int] = set()
-        self.of: dict[tuple[str, Path], int | None] = {}
-
-    def new(self, t: A.Instance | A.Primitive, after: int | None) -> int | None:
-        texts = {site_text(t), _key(t)}
-        candidates = sorted(s for text in texts for s in self.by_text.get(text, []))
-        for s in candidates:
-            if s not in self.taken and (after is None or s > after):
-                self.taken.add(s)
-                return s
-        return candidates[-1] if candidates else None
-
-    def pick(self, t: A.Instance | A.Primitive, scopes: tuple[_Scope, ...],
-             after: int | None) -> int | None:
-        key = _key(t)
-        for scope in scopes:  # the outermost scope that shares it wins
-            if key in scope.shared:
-                if key not in scope.site:
-                    scope.site[key] = self.new(t, after)
-                return scope.site[key]
-        return self.new(t, after)
-
-
-def _assign(t: A.Term, body: str, after: int | None, sites: _Sites, seen: set[str]) -> None:
-    """Give every place of a body a site, in the order the compiler allocates them."""
-    # (term, path, scopes around it, whether it is a component of a concurrent term)
-    stack: list[tuple[A.Term, Path, tuple[_Scope, ...], bool]] = [(t, (), (), False)]
+    site_of: dict[int, int] = {}
+    texts: list[str] = []
+    scopes: dict[int, Any] = {}
+    built: set[str] = set()
+    stack: list[Any] = [root]
     while stack:
-        node, p, scopes, in_concurrent = stack.pop()
-        if isinstance(node, A.Instance | A.Primitive):
-            site = sites.pick(node, scopes, after)
-            sites.of[(body, p)] = site
-            inner = _body(sites.model, node)
-            if inner is not None and inner[0] not in seen:
-                seen.add(inner[0])
-                _assign(inner[1], inner[0], site, sites, seen)
-            continue
-        concurrent = is_concurrent(node)
-        if concurrent and not in_concurrent:  # a new scope; nested ones are flattened
-            scopes = (*scopes, _Scope(sites.model, node))
-        kids = _children(node)
-        for i in reversed(range(len(kids))):
-            stack.append((kids[i], (*p, i), scopes, concurrent))
+        n = stack.pop()
+        if isinstance(n, L.Leaf | L.Inst):
+            site_of[id(n)] = len(texts)
+            texts.append(n.text)
+            if isinstance(n, L.Inst) and n.kind in ("defined", "restriction") and \
+                    n.schema not in built:
+                built.add(n.schema)
+                stack.append(low.body(n.schema))
+        elif isinstance(n, L.Seq | L.Loop):
+            stack += [n.right, n.left]
+        elif isinstance(n, L.Conc):
+            later = list(n.comps)
+            if n.scope is not None:
+                scopes[n.scope.id] = n.scope
+                later += [s.term for s in n.scope.shared.values()]
+            stack += reversed(later)
+    return site_of, texts, scopes
 
 
-def plan_tree(model: Model, term: A.Term, sites: list[str]) -> list[TreeNode]:
+def plan_tree(model: Model, term: A.Term, sites: list[str] | None) -> list[TreeNode]:
     """The tree of ``term`` (pre-order, parents first) with its places matched to
-    ``sites`` (the trace header's list)."""
-    where = _Sites(model, sites)
-    _assign(term, "", None, where, set())
+    ``sites`` (the trace header's list; None: a trace without places, such as a
+    counterexample, and no node gets a site).
+
+    The term is lowered as the engines lower it, and the lowered parts are given
+    their sites in the order the kernel allocates them; the lowered plan follows the
+    term's structure, so walking both side by side ties each place of the term to its
+    site (an occurrence of a shared SI to the shared term's).  Raises
+    :class:`PlacesUnknown` when the sites so allocated are not ``sites``.
+    """
+    from ...semantics import lower as L
+
+    low, root = _lowered(model, term)
+    site_of, texts, scopes = _allocate(low, root)
+    if sites is None:
+        site_of = {}
+    elif texts != list(sites):
+        raise PlacesUnknown("the plan's places are not those of the trace (the plan or "
+                            "the kernel has changed since it was recorded)")
     nodes: list[TreeNode] = []
 
-    def add(t: A.Term, body: str, path: Path, parent: int | None, up: int | None,
+    def add(t: A.Term, n: Any, parent: int | None, up: int | None,
             open_bodies: dict[tuple[str, int | None], int]) -> None:
         if len(nodes) >= MAX_NODES:
             return
+        while isinstance(n, L.Ref):  # an occurrence of a shared SI: the shared term
+            n = scopes[n.scope_id].shared[n.key_id].term
         nid = len(nodes)
         text = format_term(t)
         if isinstance(t, A.Instance | A.Primitive):
-            site = where.of.get((body, path))
+            site = site_of.get(id(n))
             inner = _body(model, t)
             kind = "prim" if isinstance(t, A.Primitive) else ("def" if inner else "inst")
             key = (inner[0], site) if inner else None
@@ -234,20 +194,22 @@ def plan_tree(model: Model, term: A.Term, sites: list[str]) -> list[TreeNode]:
             nodes.append(TreeNode(nid, parent, kind, text, text, site, up, note,
                                   tuple(t.results), alias))
             if inner is not None and key is not None and alias is None:
-                add(inner[1], inner[0], (), nid, nid, {**open_bodies, key: nid})
+                add(inner[1], low.body(inner[0]), nid, nid, {**open_bodies, key: nid})
             return
-        if isinstance(t, A.Compose):
-            label, kind = t.op, "op"
-            note = _OP_NAMES.get(t.op, "")
+        if isinstance(t, A.Compose) and not is_concurrent(t):
+            label, kind, parts = t.op, "op", [n.left, n.right]
+        elif isinstance(t, A.Compose):
+            label, kind, parts = t.op, "op", list(n.comps)
         else:
             kind = "asm" if isinstance(t, A.Assemblage) else "net"
-            label = "[ ]" if kind == "asm" else "( , )"
-            note = "assemblage" if kind == "asm" else "network"
+            label, parts = ("[ ]" if kind == "asm" else "( , )"), list(n.comps)
+        note = _OP_NAMES.get(label, "assemblage" if kind == "asm" else
+                             "network" if kind == "net" else "")
         nodes.append(TreeNode(nid, parent, kind, label, text, None, up, note))
-        for i, child in enumerate(_children(t)):
-            add(child, body, (*path, i), nid, up, open_bodies)
+        for child, part in zip(_children(t), parts, strict=True):
+            add(child, part, nid, up, open_bodies)
 
-    add(term, "", (), None, None, {})
+    add(term, root, None, None, {})
     return nodes
 
 
