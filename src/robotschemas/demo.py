@@ -209,6 +209,7 @@ def view(console: Console, out: str) -> None:
     began = time.perf_counter()
     images = os.path.join(os.path.dirname(_examples_dir()), "docs", "images")
     pages, note = kdemo.write_pages(os.path.join(out, "view"), images)
+    pages.append(_lts_page(os.path.join(out, "view"), images if not note else None))
     console.print(f"wrote {len(pages)} pages into {os.path.join(out, 'view')}/ "
                   f"({time.perf_counter() - began:.1f} s); open one in a browser, e.g. "
                   f"{pages[0] if pages else ''}")
@@ -216,6 +217,29 @@ def view(console: Console, out: str) -> None:
         console.print(f"[yellow]note:[/] {note}; the pages are written all the same")
     else:
         console.print(f"screenshots of each page in {images}/view-*.png")
+
+
+def _lts_page(folder: str, images: str | None) -> str:
+    """The LTS page of (15) with the path of a run of it (and its screenshot)."""
+    from .kernel import run
+    from .kernel.conform import trace_labels
+    from .viz.web.browser import screenshots
+    from .viz.web.lts import lts_data, path_through
+    from .viz.web.page import page_html, write_page
+
+    path = os.path.join(_examples_dir(), "closed.rs")
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    steps, status, _ = trace_labels(run(text, "Relay15", inputs=["p=1@1"]).trace)
+    exp = explore_definition(text, "Relay15")
+    walk, _ = path_through(exp.lts, [s.label for s in steps], observable=True, status=status)
+    data = lts_data(exp, "LTS of Relay15 (examples/closed.rs)", path=walk, notes=[
+        "the path of rs run examples/closed.rs Relay15 --input p=1@1"])
+    page = os.path.join(folder, "lts-relay15.html")
+    write_page(page, page_html(data))
+    if images is not None:
+        screenshots([(page, os.path.join(images, "view-lts-relay15.png"))], height=760)
+    return page
 
 
 def main(argv: list[str] | None = None) -> int:
