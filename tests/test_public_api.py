@@ -7,7 +7,7 @@ import importlib
 import pytest
 
 PACKAGES = ["robotschemas", "robotschemas.automata", "robotschemas.equivalence",
-            "robotschemas.bt"]
+            "robotschemas.bt", "robotschemas.viz.web"]
 
 
 @pytest.mark.parametrize("name", PACKAGES)

@@ -20,6 +20,7 @@ import os
 import shutil
 import sys
 import time
+from pathlib import Path
 
 from rich.console import Console
 from rich.table import Table
@@ -209,7 +210,7 @@ def view(console: Console, out: str) -> None:
     began = time.perf_counter()
     images = os.path.join(os.path.dirname(_examples_dir()), "docs", "images")
     pages, note = kdemo.write_pages(os.path.join(out, "view"), images)
-    pages.append(_lts_page(os.path.join(out, "view"), images if not note else None))
+    pages.append(Path(_lts_page(os.path.join(out, "view"), images if not note else None)))
     console.print(f"wrote {len(pages)} pages into {os.path.join(out, 'view')}/ "
                   f"({time.perf_counter() - began:.1f} s); open one in a browser, e.g. "
                   f"{pages[0] if pages else ''}")

@@ -30,7 +30,7 @@ from .data import PlanSource, find_program, run_data, tree_for
 __all__ = ["SCRIPTS", "page_html", "trace_data", "trace_page", "write_page"]
 
 #: the page's scripts, in the order they are put into the page
-SCRIPTS = ("model.js", "timeline.js", "ui.js", "lts.js", "main.js")
+SCRIPTS = ("model.js", "timeline.js", "ui.js", "panels.js", "lts.js", "main.js")
 
 _POLICY = ("default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; "
            "img-src data:; connect-src 'self'")
