@@ -310,11 +310,12 @@ def test_a_realtime_run_is_shown_live(driver: Any, tmp_path: Path) -> None:
     plan.write_text(f"port b\nSlow = {steps}\n")
     rs = Path(sys.executable).with_name("rs")
     proc = subprocess.Popen([str(rs), "run", str(plan), "Slow", "--realtime", "--time-scale",
-                             "0.4", "--serve", "--serve-for", "30"], stdout=subprocess.PIPE,
-                            text=True, env=dict(os.environ, PYTHONUNBUFFERED="1"))
+                             "0.4", "--serve", "--serve-for", "30"], stderr=subprocess.PIPE,
+                            stdout=subprocess.DEVNULL, text=True,
+                            env=dict(os.environ, PYTHONUNBUFFERED="1"))
     try:
-        assert proc.stdout is not None
-        url = proc.stdout.readline().split(" at ")[1].split(" ")[0]
+        assert proc.stderr is not None
+        url = proc.stderr.readline().split(" at ")[1].split(" ")[0]
         open_page(driver, url)
         seen = []
         state = driver.execute_script("return RSVIEW.state()")

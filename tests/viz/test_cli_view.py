@@ -129,12 +129,13 @@ def test_run_realtime_serve_streams_the_run_live(plan: Path) -> None:
     rs = Path(sys.executable).with_name("rs")
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     proc = subprocess.Popen([str(rs), "run", str(plan), "Slow", "--realtime", "--time-scale",
-                             "0.3", "--serve", "--serve-for", "5"], stdout=subprocess.PIPE,
-                            text=True, env=env)
+                             "0.3", "--serve", "--serve-for", "5", "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     began = time.monotonic()
     try:
-        assert proc.stdout is not None
-        line = proc.stdout.readline()
+        assert proc.stdout is not None and proc.stderr is not None
+        line = proc.stderr.readline()
+        assert line.startswith("rs: serving the run at http://127.0.0.1:")
         assert "(live; then for 5 s after the run; nothing is opened)" in line
         port = int(line.split("http://127.0.0.1:")[1].split("/")[0])
         messages, header = read_stream(port)
@@ -143,8 +144,8 @@ def test_run_realtime_serve_streams_the_run_live(plan: Path) -> None:
         assert abs(header["time"] - 3) < 0.5  # real time
         kinds = [e["kind"] for e in decode(joined(messages))]
         assert kinds[0] == "create" and kinds[-1] == "stop" and "output" in kinds
-        rest = proc.stdout.read()
-        assert "Slow: ok at t=3" in rest and "real time, 0.3 s per unit" in rest
+        report = json.loads(proc.stdout.read())  # stdout is the run's JSON alone
+        assert report["status"] == "ok" and report["outputs"][0]["port"] == "b"
         assert proc.wait(15) == 0
     finally:
         proc.kill()

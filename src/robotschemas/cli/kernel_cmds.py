@@ -176,8 +176,10 @@ def _live_server(args: argparse.Namespace, loaded: Any) -> Any:
     url = server.listen()
     until = f"for {args.serve_for:g} s after the run" if args.serve_for is not None \
         else "until Ctrl-C"
-    sys.stdout.write(f"serving the run at {url} (live; then {until}; nothing is opened)\n")
-    sys.stdout.flush()
+    # on stderr: stdout carries the run's report (or its JSON)
+    sys.stderr.write(f"rs: serving the run at {url} (live; then {until}; nothing is "
+                     "opened)\n")
+    sys.stderr.flush()
     return server
 
 

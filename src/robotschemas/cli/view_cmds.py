@@ -75,7 +75,7 @@ def linger(server: Any, seconds: float | None) -> None:
         while end is None or time.monotonic() < end:
             time.sleep(0.05 if end is None else max(0.0, min(0.05, end - time.monotonic())))
     except KeyboardInterrupt:
-        sys.stdout.write("stopped serving\n")
+        sys.stderr.write("rs: stopped serving\n")
     finally:
         server.close()
 
