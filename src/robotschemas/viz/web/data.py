@@ -28,27 +28,16 @@ from typing import Any
 
 from ...errors import RSError
 from ...kernel import Trace
+from ...kernel._trace import _FIELDS as _TRACE_FIELDS
 from ...syntax import ast as A
 from .tree import TreeNode, instance_tree, match_steps, plan_tree
 
 __all__ = ["FIELDS", "KINDS", "Encoder", "PlanSource", "find_program", "run_data",
            "tree_for"]
 
-KINDS = ("create", "end", "read", "write", "transfer", "input", "output", "kill", "error",
-         "note", "stop")
-FIELDS: dict[str, tuple[str, ...]] = {
-    "create": ("id", "name", "label", "parent", "site", "args"),
-    "end": ("id", "status", "cause", "bindings"),
-    "read": ("id", "port", "value"),
-    "write": ("id", "port", "value"),
-    "transfer": ("via", "value", "visible"),
-    "input": ("port", "value"),
-    "output": ("port", "value"),
-    "kill": ("by", "op", "victims"),
-    "error": ("id", "message", "traceback"),
-    "note": ("id", "message"),
-    "stop": ("status", "reason"),
-}
+#: the fields of each kind of event, as the kernel records them (``kernel/_trace.py``)
+FIELDS: dict[str, tuple[str, ...]] = dict(_TRACE_FIELDS)
+KINDS = tuple(FIELDS)
 _CODE = {k: i for i, k in enumerate(KINDS)}
 _NUMERIC = frozenset({"id", "parent", "site", "by"})
 

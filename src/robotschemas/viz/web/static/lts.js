@@ -50,13 +50,7 @@ LtsView.prototype.build = function () {
   const zin = el("button", { id: "zin" }, "+"), zout = el("button", { id: "zout" }, "\u2212");
   const fit = el("button", { id: "fit" }, "fit");
   bar.append(zin, zout, fit);
-  const legend = el("span", { id: "legend" });
-  for (const s of ["running", "ok", "abort"]) {
-    const item = el("span", { class: "lg", "data-status": s });
-    item.append(el("span", { class: "dot" }), document.createTextNode(s));
-    legend.appendChild(item);
-  }
-  bar.appendChild(legend);
+  bar.appendChild(legendOf(["running", "ok", "abort"]));
   r.appendChild(bar);
   this.box = el("div", { id: "graph" });
   this.svg = svg("svg", { id: "lts", width: "100%", height: "100%" });

@@ -279,23 +279,20 @@ RunModel.prototype.statusAt = function (node, i) {
   return endStatus(code.status, code.cause, this.runStatus);
 };
 
-RunModel.prototype.actAt = function (node, i) {
-  let lo = 0, hi = node.acts.length - 1, found = -1;
+// the last element of arr (ascending by key) whose key is <= x, or null
+function lastByKey(arr, key, x) {
+  let lo = 0, hi = arr.length - 1, found = -1;
   while (lo <= hi) {
     const mid = (lo + hi) >> 1;
-    if (node.acts[mid].i <= i) { found = mid; lo = mid + 1; } else { hi = mid - 1; }
+    if (key(arr[mid]) <= x) { found = mid; lo = mid + 1; } else { hi = mid - 1; }
   }
-  return found < 0 ? null : node.acts[found];
-};
+  return found < 0 ? null : arr[found];
+}
 
-RunModel.prototype.endedAt = function (node, i) {
-  let lo = 0, hi = node.ends.length - 1, found = -1;
-  while (lo <= hi) {
-    const mid = (lo + hi) >> 1;
-    if (node.ends[mid].e <= i) { found = mid; lo = mid + 1; } else { hi = mid - 1; }
-  }
-  return found < 0 ? null : node.ends[found];
-};
+// the activation of a node created last at or before event i
+RunModel.prototype.actAt = function (node, i) { return lastByKey(node.acts, (a) => a.i, i); };
+// the activation of a node that ended last at or before event i
+RunModel.prototype.endedAt = function (node, i) { return lastByKey(node.ends, (a) => a.e, i); };
 
 RunModel.prototype.portAt = function (p, i) {
   const j = lastAtOrBefore(p.idx, i);

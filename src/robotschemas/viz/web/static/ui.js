@@ -13,6 +13,17 @@ function el(tag, attrs, text) {
   return e;
 }
 
+// the colour key of the statuses
+function legendOf(statuses) {
+  const legend = el("span", { id: "legend" });
+  for (const s of statuses) {
+    const item = el("span", { class: "lg", "data-status": s });
+    item.append(el("span", { class: "dot" }), document.createTextNode(s));
+    legend.appendChild(item);
+  }
+  return legend;
+}
+
 function fmtNum(x) {
   if (!isFinite(x)) return String(x);
   if (Number.isInteger(x)) return String(x);
@@ -112,13 +123,8 @@ View.prototype.build = function () {
   const zout = el("button", { id: "zout", title: "zoom out" }, "\u2212");
   const fit = el("button", { id: "fit", title: "show everything" }, "fit");
   bar.append(zin, zout, fit);
-  const legend = el("span", { id: "legend" });
-  for (const s of ["not-started", "running", "ok", "abort", "killed", "stuck", "stopped"]) {
-    const item = el("span", { class: "lg", "data-status": s });
-    item.append(el("span", { class: "dot" }), document.createTextNode(s));
-    legend.appendChild(item);
-  }
-  bar.appendChild(legend);
+  bar.appendChild(legendOf(["not-started", "running", "ok", "abort", "killed", "stuck",
+    "stopped"]));
   r.appendChild(bar);
   this.scroll = el("div", { id: "scroll" });
   const tree = el("div", { id: "tree" });
