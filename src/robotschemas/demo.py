@@ -8,7 +8,9 @@
    the settings of ``rs laws --tier quick``), and one claimed equation is shown to fail
    with a replayed witness, explained in words;
 5. the behaviour trees of ``examples/bt`` (BehaviorTree.CPP XML) are imported,
-   analysed, and run with Python leaves, one run drawn.
+   analysed, and run with Python leaves, one run drawn;
+6. the robot runs are written as pages for the browser, with a screenshot of each in
+   ``docs/images`` (when headless Chromium is there).
 
 Run with ``python -m robotschemas.demo [OUTDIR]`` (default ``out/``).
 """
@@ -19,6 +21,7 @@ import os
 import shutil
 import sys
 import time
+from pathlib import Path
 
 from rich.console import Console
 from rich.table import Table
@@ -204,6 +207,49 @@ def behaviour_trees(console: Console, examples: str, out: str) -> None:
     show(console, os.path.join(examples, "bt"), os.path.join(out, "bt"))
 
 
+def view(console: Console, out: str) -> None:
+    """The robot examples' pages for the browser, and their screenshots in docs/images."""
+    try:
+        from .kernel import demo as kdemo
+    except ImportError:
+        return
+    console.rule("[bold]6. The runs in the browser (rs view)")
+    began = time.perf_counter()
+    images = os.path.join(os.path.dirname(_examples_dir()), "docs", "images")
+    pages, note = kdemo.write_pages(os.path.join(out, "view"), images)
+    pages.append(Path(_lts_page(os.path.join(out, "view"), images if not note else None)))
+    console.print(f"wrote {len(pages)} pages into {os.path.join(out, 'view')}/ "
+                  f"({time.perf_counter() - began:.1f} s); open one in a browser, e.g. "
+                  f"{pages[0] if pages else ''}")
+    if note:
+        console.print(f"[yellow]note:[/] {note}; the pages are written all the same")
+    else:
+        console.print(f"screenshots of each page in {images}/view-*.png")
+
+
+def _lts_page(folder: str, images: str | None) -> str:
+    """The LTS page of (15) with the path of a run of it (and its screenshot)."""
+    from .kernel import run
+    from .kernel.conform import trace_labels
+    from .viz.web.browser import screenshots
+    from .viz.web.lts import lts_data, path_through
+    from .viz.web.page import page_html, write_page
+
+    path = os.path.join(_examples_dir(), "closed.rs")
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    steps, status, _ = trace_labels(run(text, "Relay15", inputs=["p=1@1"]).trace)
+    exp = explore_definition(text, "Relay15")
+    walk, _ = path_through(exp.lts, [s.label for s in steps], observable=True, status=status)
+    data = lts_data(exp, "LTS of Relay15 (examples/closed.rs)", path=walk, notes=[
+        "the path of rs run examples/closed.rs Relay15 --input p=1@1"])
+    page = os.path.join(folder, "lts-relay15.html")
+    write_page(page, page_html(data))
+    if images is not None:
+        screenshots([(page, os.path.join(images, "view-lts-relay15.png"))], height=760)
+    return page
+
+
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     out = args[0] if args else "out"
@@ -215,6 +261,7 @@ def main(argv: list[str] | None = None) -> int:
     kernel(console, out)
     algebra(console)
     behaviour_trees(console, examples, out)
+    view(console, out)
     console.rule(f"done in {time.perf_counter() - began:.0f} s; pictures in {out}/")
     return 0
 
