@@ -36,7 +36,11 @@ def test_primitives_end_when_the_spec_says(term: str, status: str, time: float) 
 def test_inf_never_ends_and_lets_time_pass() -> None:
     r = go("INF # DELAY[50]")
     assert (r.status, r.time) == ("ok", 50.0)
-    r = go("INF", until=50)  # nothing can ever happen: stuck, whatever --until says
+    r = go("INF", until=50)  # it idles: time passes to the stop time
+    assert (r.status, r.time, r.reason) == ("running", 50.0, "until")
+    r = go("(INF, IN[a]<v>)", until=50)  # a port nothing will write: stuck at once
+    assert (r.status, r.time) == ("stuck", 0.0)
+    r = go("INF")  # no stop time: nothing will ever happen
     assert (r.status, r.time) == ("stuck", 0.0)
 
 

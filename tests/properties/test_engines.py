@@ -23,9 +23,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import pytest
-from conftest import campaign_count
 from hypothesis import HealthCheck, given, settings
 
+from conftest import campaign_count
 from robotschemas.equivalence import compare
 from robotschemas.kernel import Trace, conforms, run
 from robotschemas.kernel.campaign import campaign
