@@ -1,9 +1,10 @@
 """Errors and diagnostics shared by every part of robotschemas.
 
 The hierarchy is ``RSError > RSSyntaxError | RSStaticError | RSRuntimeError |
-RSLimitError``.  Source errors carry a :class:`Span`, and :func:`render_diagnostic`
-prints them as ``FILE:LINE:COL: error: message`` followed by the source line and a caret
-under the offending column.
+RSLimitError | RSValueError | RSTypeError`` (the last two are also ``ValueError`` and
+``TypeError``, for arguments of the API).  Source errors carry a :class:`Span`, and
+:func:`render_diagnostic` prints them as ``FILE:LINE:COL: error: message`` followed by
+the source line and a caret under the offending column.
 
 Examples
 --------
@@ -28,6 +29,8 @@ __all__ = [
     "RSRuntimeError",
     "RSStaticError",
     "RSSyntaxError",
+    "RSTypeError",
+    "RSValueError",
     "Span",
     "render_diagnostic",
 ]
@@ -109,6 +112,14 @@ class RSRuntimeError(RSError):
 
 class RSLimitError(RSError):
     """A bound given by the user was reached; results are inconclusive."""
+
+
+class RSValueError(RSError, ValueError):
+    """An argument of the API has a wrong value (the message names the argument)."""
+
+
+class RSTypeError(RSError, TypeError):
+    """An argument of the API has a wrong type (the message names the argument)."""
 
 
 def render_diagnostic(diag: Diagnostic, source: str | None) -> str:

@@ -20,6 +20,8 @@ import numpy.typing as npt
 
 from robotschemas.semantics.lts import ABORT, LTS, OK, RUNNING, TAU
 
+from ..errors import RSTypeError, RSValueError
+
 IntArray = npt.NDArray[np.int64]
 BoolArray = npt.NDArray[np.bool_]
 
@@ -33,36 +35,36 @@ END_ACTIONS = ("ok", "abort", "ended")
 def check_lts(value: Any, name: str = "lts") -> LTS:
     """Return ``value`` if it is a well-formed :class:`LTS`, else raise naming ``name``."""
     if not isinstance(value, LTS):
-        raise TypeError(f"{name} must be an LTS, not {type(value).__name__}")
+        raise RSTypeError(f"{name} must be an LTS, not {type(value).__name__}")
     n = value.num_states
     if n == 0:
-        raise ValueError(f"{name} has no states")
+        raise RSValueError(f"{name} has no states")
     if not 0 <= value.initial < n:
-        raise ValueError(f"{name}.initial = {value.initial} is not a state (0..{n - 1})")
+        raise RSValueError(f"{name}.initial = {value.initial} is not a state (0..{n - 1})")
     m = value.src.shape[0]
     if value.lab.shape[0] != m or value.dst.shape[0] != m:
-        raise ValueError(f"{name}: src, lab and dst have different lengths")
+        raise RSValueError(f"{name}: src, lab and dst have different lengths")
     if m:
         if int(value.src.min()) < 0 or int(value.src.max()) >= n:
-            raise ValueError(f"{name}.src has a state id outside 0..{n - 1}")
+            raise RSValueError(f"{name}.src has a state id outside 0..{n - 1}")
         if int(value.dst.min()) < 0 or int(value.dst.max()) >= n:
-            raise ValueError(f"{name}.dst has a state id outside 0..{n - 1}")
+            raise RSValueError(f"{name}.dst has a state id outside 0..{n - 1}")
         if int(value.lab.min()) < 0 or int(value.lab.max()) >= len(value.labels):
-            raise ValueError(f"{name}.lab has a label id outside 0..{len(value.labels) - 1}")
+            raise RSValueError(f"{name}.lab has a label id outside 0..{len(value.labels) - 1}")
     if n and (int(value.status.min()) < RUNNING or int(value.status.max()) > ABORT):
-        raise ValueError(f"{name}.status must hold only RUNNING, OK or ABORT")
+        raise RSValueError(f"{name}.status must hold only RUNNING, OK or ABORT")
     return value
 
 
 def check_equivalence(value: Any, name: str = "equivalence") -> str:
     if value not in EQUIVALENCES:
-        raise ValueError(f"{name} must be one of {', '.join(EQUIVALENCES)}, not {value!r}")
+        raise RSValueError(f"{name} must be one of {', '.join(EQUIVALENCES)}, not {value!r}")
     return str(value)
 
 
 def check_bool(value: Any, name: str) -> bool:
     if not isinstance(value, bool | np.bool_):
-        raise TypeError(f"{name} must be a bool, not {type(value).__name__}")
+        raise RSTypeError(f"{name} must be a bool, not {type(value).__name__}")
     return bool(value)
 
 

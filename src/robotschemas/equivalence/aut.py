@@ -49,6 +49,8 @@ from robotschemas.equivalence._aut_write import aut_chunks
 from robotschemas.equivalence._common import check_lts
 from robotschemas.semantics.lts import LTS, RUNNING
 
+from ..errors import RSTypeError, RSValueError
+
 __all__ = ["AutFormatError", "read_aut", "read_aut_bytes", "write_aut"]
 
 _BOM = b"\xef\xbb\xbf"
@@ -66,9 +68,9 @@ def write_aut(lts: LTS, path_or_file: str | os.PathLike[str] | IO[str]) -> None:
     check_lts(lts)
     for text in lts.labels:
         if '"' in text or "\n" in text or "\r" in text:
-            raise ValueError(f"lts label {text!r} cannot be written in .aut format")
+            raise RSValueError(f"lts label {text!r} cannot be written in .aut format")
         if text in RESERVED:
-            raise ValueError(f"lts label {text!r} is reserved for end statuses in .aut files")
+            raise RSValueError(f"lts label {text!r} is reserved for end statuses in .aut files")
     ended = np.flatnonzero(lts.status != RUNNING)
     labels = (*lts.labels, "ok", "abort")
     src = np.concatenate([lts.src, ended]).astype(np.int64)
@@ -85,7 +87,7 @@ def write_aut(lts: LTS, path_or_file: str | os.PathLike[str] | IO[str]) -> None:
         for chunk in chunks:
             path_or_file.write(chunk if binary else chunk.decode("utf-8"))  # type: ignore[arg-type]
     else:
-        raise TypeError(
+        raise RSTypeError(
             f"path_or_file must be a path or a text file, not {type(path_or_file).__name__}"
         )
 
@@ -113,7 +115,7 @@ def read_aut(path_or_file: str | os.PathLike[str] | IO[str] | IO[bytes] | Any) -
         raw = path_or_file.read()
         text = raw.encode("utf-8", "surrogateescape") if isinstance(raw, str) else bytes(raw)
         return read_aut_bytes(text)
-    raise TypeError(
+    raise RSTypeError(
         f"path_or_file must be a path or a text file, not {type(path_or_file).__name__}"
     )
 

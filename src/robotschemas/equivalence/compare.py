@@ -52,6 +52,8 @@ from robotschemas.equivalence.witness import (
 )
 from robotschemas.semantics.lts import LTS
 
+from ..errors import RSValueError
+
 __all__ = ["Comparison", "compare"]
 
 
@@ -106,7 +108,7 @@ def compare(
         for name, one in (("lts1", lts1), ("lts2", lts2)):
             clash = {"ok", "abort", "ended"} & set(one.labels)
             if clash:
-                raise ValueError(f"{name} uses the reserved label(s) {sorted(clash)}")
+                raise RSValueError(f"{name} uses the reserved label(s) {sorted(clash)}")
         diff = trace_difference(lts1, lts2, ignore_status)
         if diff is None:
             return Comparison(True, equivalence, None, ignore_status)

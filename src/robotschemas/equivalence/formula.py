@@ -35,6 +35,8 @@ import numpy as np
 from robotschemas.equivalence._common import BoolArray, csr, gather_ranges, members, quote_label
 from robotschemas.semantics.lts import ABORT, LTS, OK, RUNNING, TAU
 
+from ..errors import RSError, RSTypeError, RSValueError
+
 __all__ = [
     "TRUE",
     "And",
@@ -108,7 +110,7 @@ def _unary(f: Formula) -> str:
     return f"{guard}<<{quote_label(f.label)}>>{_unary(f.arg)}"
 
 
-class FormulaSyntaxError(ValueError):
+class FormulaSyntaxError(RSError, ValueError):
     """A formula text that does not parse; ``position`` is the offending offset."""
 
     def __init__(self, text: str, position: int, message: str) -> None:
@@ -213,7 +215,7 @@ def parse_formula(text: str) -> Formula:
     '(not ok)<<"x y">>(<a>true & abort)'
     """
     if not isinstance(text, str):
-        raise TypeError(f"text must be a str, not {type(text).__name__}")
+        raise RSTypeError(f"text must be a str, not {type(text).__name__}")
     p = _Parser(text)
     f = p.conj()
     p.skip()
@@ -266,7 +268,7 @@ class _Evaluator:
                 "ended": st != RUNNING,
             }
             if f.name not in table:
-                raise ValueError(f"unknown atom {f.name!r}")
+                raise RSValueError(f"unknown atom {f.name!r}")
             return np.asarray(table[f.name], dtype=np.bool_)
         if isinstance(f, Not):
             return ~self.memo[id(f.arg)]

@@ -86,6 +86,8 @@ from robotschemas.equivalence.partition import refine_from
 from robotschemas.equivalence.signature import mix64, same_sets, set_hash, sorted_pairs
 from robotschemas.semantics.lts import LTS
 
+from ..errors import RSTypeError, RSValueError
+
 __all__ = ["HAND_OVER_ROUNDS", "HopcroftStats", "strong_hopcroft", "strong_hopcroft_stats"]
 
 U64 = npt.NDArray[np.uint64]
@@ -167,11 +169,11 @@ def strong_hopcroft_stats(
     check_lts(lts)
     check_bool(ignore_status, "ignore_status")
     if isinstance(hash_bits, bool) or not isinstance(hash_bits, int | np.integer):
-        raise TypeError(f"hash_bits must be an int, not {type(hash_bits).__name__}")
+        raise RSTypeError(f"hash_bits must be an int, not {type(hash_bits).__name__}")
     if not 1 <= hash_bits <= 64:
-        raise ValueError(f"hash_bits must be in 1..64, not {hash_bits}")
+        raise RSValueError(f"hash_bits must be in 1..64, not {hash_bits}")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer):
-        raise TypeError(f"seed must be an int, not {type(seed).__name__}")
+        raise RSTypeError(f"seed must be an int, not {type(seed).__name__}")
     mask = np.uint64((1 << int(hash_bits)) - 1)
     seed = int(seed)
     n = lts.num_states

@@ -52,6 +52,8 @@ from robotschemas.equivalence.splitting import groote_vaandrager, kanellakis_smo
 from robotschemas.equivalence.traces import determinize, trace_partition
 from robotschemas.semantics.lts import ABORT, LTS, OK
 
+from ..errors import RSValueError
+
 __all__ = ["METHODS", "check_method", "minimize", "minimize_with_blocks", "partition", "quotient"]
 
 Method = Callable[..., IntArray]
@@ -88,7 +90,7 @@ def check_method(equivalence: str, method: Any) -> None:
     """
     table = METHODS[equivalence]
     if method is not None and method not in table:
-        raise ValueError(
+        raise RSValueError(
             f"method for {equivalence} must be one of {', '.join(table)}, not {method!r}"
         )
 
@@ -157,13 +159,13 @@ def quotient(lts: LTS, blocks: npt.ArrayLike, *, drop_inert_tau: bool = False) -
     check_bool(drop_inert_tau, "drop_inert_tau")
     arr = np.asarray(blocks)
     if arr.shape != (lts.num_states,) or not np.issubdtype(arr.dtype, np.integer):
-        raise ValueError(f"blocks must be {lts.num_states} integers, one per state")
+        raise RSValueError(f"blocks must be {lts.num_states} integers, one per state")
     blk = canonical(arr.astype(np.int64))
     k = int(blk.max()) + 1
     running = np.bincount(blk, weights=(lts.status == 0), minlength=k)
     sizes = np.bincount(blk, minlength=k)
     if np.any((running > 0) & (running < sizes)):
-        raise ValueError("blocks puts a running state and an ended state in one block")
+        raise RSValueError("blocks puts a running state and an ended state in one block")
     status = np.zeros(k, dtype=np.int8)
     np.maximum.at(status, blk, np.where(lts.status == ABORT, ABORT, 0).astype(np.int8))
     has_ok = np.bincount(blk, weights=(lts.status == OK), minlength=k) > 0

@@ -37,6 +37,8 @@ from robotschemas.equivalence._common import (
 )
 from robotschemas.semantics.lts import LTS, OK, RUNNING, TAU
 
+from ..errors import RSValueError
+
 __all__ = ["naive_branching", "naive_strong", "naive_traces"]
 
 _LIMIT = 400
@@ -58,7 +60,7 @@ def _start(
     check_lts(lts)
     check_bool(ignore_status, "ignore_status")
     if lts.num_states > _LIMIT:
-        raise ValueError(f"lts has {lts.num_states} states; the naive reference allows {_LIMIT}")
+        raise RSValueError(f"lts has {lts.num_states} states; the naive reference allows {_LIMIT}")
     cls = status_classes(lts, ignore_status).tolist()
     n = lts.num_states
     rel = {(p, q) for p in range(n) for q in range(n) if cls[p] == cls[q]}

@@ -54,6 +54,8 @@ from robotschemas.equivalence.formula import (
 from robotschemas.equivalence.history import SplitHistory
 from robotschemas.semantics.lts import LTS, TAU
 
+from ..errors import RSTypeError
+
 __all__ = ["Witness", "distinguishing_formula", "replay"]
 
 
@@ -98,7 +100,7 @@ def replay(witness: Witness, lts1: LTS, lts2: LTS) -> bool:
     False
     """
     if not isinstance(witness, Witness):
-        raise TypeError(f"witness must be a Witness, not {type(witness).__name__}")
+        raise RSTypeError(f"witness must be a Witness, not {type(witness).__name__}")
     check_lts(lts1, "lts1")
     check_lts(lts2, "lts2")
     if witness.holds_in not in (0, 1):

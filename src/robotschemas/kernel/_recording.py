@@ -45,7 +45,7 @@ class Recording:
         self.next_id += 1
         proc.id = self.next_id
         self.trace.extend((CREATE, self.now(), proc.id, name, label, proc.cx.owner, site,
-                           args or None))
+                           None if args == {} else args))
 
     def record_end(self, proc: Proc, cause: str) -> None:
         self.record_end_id(proc.id, proc.status, cause, proc.binds or None)
@@ -69,7 +69,9 @@ class Recording:
             self._victims.pop()
 
     def record_error(self, proc: Proc | None, message: str, tb: str | None = None) -> None:
-        pid = proc.id if proc is not None else 0
+        """An error of ``proc`` (an operator's belongs to its enclosing instance; 0 is
+        the run's environment, or the top level)."""
+        pid = (proc.id or proc.cx.owner or 0) if proc is not None else 0
         self.errors.append((pid, message))
         self.trace.extend((ERROR, self.now(), pid, message, tb))
 

@@ -81,8 +81,8 @@ DEFERRING = ("#", "net", "asm")
 class ScopeProc(ConcProc):
     """A concurrent composition that owns a table of shared SIs."""
 
-    __slots__ = ("comp_cx", "comp_ports", "deferred", "dirty", "fresh", "resolves", "table",
-                 "touched")
+    __slots__ = ("comp_cx", "comp_ports", "deferred", "dirty", "epoch", "fresh",
+                 "outer_seen", "resolves", "table", "touched")
 
     def _setup(self, inner: Ctx) -> None:
         self.table: dict[object, Entry] = {}
@@ -92,7 +92,11 @@ class ScopeProc(ConcProc):
         self.dirty = False
         self.touched = False
         self.deferred: list[Proc] | None = None  # ends waiting for the normalisation
-        self.resolves = 0  # resolution passes in this step (the zero-time limit)
+        # the zero-time limit on shared SIs: resolution passes of this scope in this step
+        # since an enclosing scope last resolved (``rules.MAX_SHARE_RESOLVES``)
+        self.resolves = 0
+        self.epoch = 0  # resolution passes of this scope so far
+        self.outer_seen = 0  # the enclosing scopes' passes when ``resolves`` was counted
 
     def _cx(self, i: int, inner: Ctx, ports: dict[str, Slot]) -> Ctx:
         shares = dict(inner.shares)
@@ -205,13 +209,34 @@ class ScopeProc(ConcProc):
                 for e in self.table.values():
                     if e.done:
                         e.seen = True
-                self.resolves += 1
-                if self.resolves > MAX_SHARE_RESOLVES:
+                if self._count_resolve() > MAX_SHARE_RESOLVES:
                     self.cx.k.record_error(self, share_loop_message())
                     self._finish(ABORT)
                     return
             if not (r.kill or r.resolve):
                 return
+
+    def _count_resolve(self) -> int:
+        """Count one resolution pass.  As in the analyser, where a scope nested in
+        another normalises again whenever the enclosing one resolves inside it, the
+        count of a nested scope starts again when an enclosing scope resolves: a loop
+        through both is the outermost scope's to stop."""
+        outer = 0
+        p: Any = self.parent
+        while True:
+            if isinstance(p, Entry):
+                p = p.scope
+            if not isinstance(p, Proc):
+                break
+            if isinstance(p, ScopeProc):
+                outer += p.epoch
+            p = p.parent
+        if outer != self.outer_seen:
+            self.outer_seen = outer
+            self.resolves = 0
+        self.epoch += 1
+        self.resolves += 1
+        return self.resolves
 
     def commit(self) -> None:
         """The step is settled: remember how many contexts hold each shared SI."""

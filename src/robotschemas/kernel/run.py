@@ -52,6 +52,10 @@ class RunResult:
     tasks_alive: int = 0
     world: Any = None  # the run's simulated world (see robotschemas.kernel.world)
     task_ends: dict[str, float] = field(default_factory=dict)  # task -> when it finished
+    #: tasks that ignored their cancellation and outlived the run's grace period
+    left_behind: list[str] = field(default_factory=list)
+    #: tasks a schema started (not the kernel) that were still running at the end
+    stray_tasks: list[str] = field(default_factory=list)
 
     @property
     def events(self) -> int:
@@ -69,6 +73,8 @@ class RunResult:
             "reason": self.reason,
             "waiting": list(self.waiting),
             "errors": list(self.errors),
+            "left_behind": list(self.left_behind),
+            "stray_tasks": list(self.stray_tasks),
         }
 
 
@@ -196,7 +202,8 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
         errors=[{"id": i, "message": m} for i, m in k.errors],
         reason=k.reason, seed=seed, warnings=list(plan.warnings),
         tasks_created=k.tasks_created, tasks_alive=len(k.live_tasks), world=k.world,
-        task_ends=dict(k.task_ends))
+        task_ends=dict(k.task_ends), left_behind=list(k.left_behind),
+        stray_tasks=list(k.stray_tasks))
 
 
 def run_file(path: str | Path, name: str | None = None, **options: Any) -> RunResult:
