@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import time
 
 from robotschemas.kernel import run, schema
@@ -27,10 +28,8 @@ def test_a_schema_that_swallows_cancellation_is_left_behind() -> None:
     @schema("S")
     async def stubborn(ctx):  # type: ignore[no-untyped-def]
         while True:
-            try:
+            with contextlib.suppress(asyncio.CancelledError):  # never stop
                 await asyncio.sleep(1)
-            except asyncio.CancelledError:
-                pass
 
     r = _run(stubborn, "S # DELAY[2]")
     assert (r.status, r.time) == ("ok", 2.0)  # type: ignore[attr-defined]

@@ -12,8 +12,8 @@ from __future__ import annotations
 from typing import Any
 
 import pytest
-from conftest import campaign_count
 
+from conftest import campaign_count
 from robotschemas.kernel import conforms, run
 
 TAIL = "X = DELAY[1] ; OUT[x, 1] ; X\n"
