@@ -80,13 +80,13 @@ SMALL = 200
 
 
 def check_method(equivalence: str, method: Any) -> None:
-    """Raise ValueError unless ``method`` is None or a method of ``equivalence``.
+    """Raise RSValueError (a ValueError) unless ``method`` is None or a method of ``equivalence``.
 
     >>> check_method("strong", "hopcroft")
     >>> check_method("trace", "hopcroft")
     Traceback (most recent call last):
     ...
-    ValueError: method for trace must be one of subset, not 'hopcroft'
+    robotschemas.errors.RSValueError: method for trace must be one of subset, not 'hopcroft'
     """
     table = METHODS[equivalence]
     if method is not None and method not in table:

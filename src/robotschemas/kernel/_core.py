@@ -171,8 +171,6 @@ class KernelServices(Protocol):
     def record_create(self, proc: Proc, name: str, label: Any, site: int,
                       args: Any = None) -> None: ...
 
-    def record_end(self, proc: Proc, cause: str) -> None: ...
-
     def record_end_id(self, pid: int, status: int, cause: str, binds: Any) -> None: ...
 
     def record_error(self, proc: Proc | None, message: str, tb: str | None = None
@@ -315,7 +313,7 @@ class Proc(Watcher):
         self.release()
         k = self.cx.k
         if self.id:
-            k.record_end(self, cause)
+            k.record_end_id(self.id, status, cause, binds or None)
         if not self.starting:
             k.pending.append(self)
 
@@ -329,7 +327,7 @@ class Proc(Watcher):
         self.binds = binds
         self.release()
         if self.id:
-            self.cx.k.record_end(self, cause)
+            self.cx.k.record_end_id(self.id, ABORT, cause, binds or None)
 
     def halt_children(self, cause: str) -> None:
         """Kill every running part inside (composites override)."""

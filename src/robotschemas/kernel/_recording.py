@@ -47,12 +47,9 @@ class Recording:
         self.trace.extend((CREATE, self.now(), proc.id, name, label, proc.cx.owner, site,
                            None if args == {} else args))
 
-    def record_end(self, proc: Proc, cause: str) -> None:
-        self.record_end_id(proc.id, proc.status, cause, proc.binds or None)
-
     def record_end_id(self, pid: int, status: int, cause: str, binds: Any) -> None:
-        """Record the end of the instance with id ``pid`` (it may have handed its place
-        over to a tail call, and exist only as that id)."""
+        """Record the end of the process with id ``pid`` (an instance that handed its
+        place over to a tail call exists only as that id)."""
         text = "stopped" if cause == "stopped" else STATUS_TEXT[status]
         self.trace.extend((END, self.now(), pid, text, cause, binds))
         if cause == "killed" and self._victims:
