@@ -29,6 +29,7 @@ from rich.table import Table
 from .algebra.laws import LAWS
 from .algebra.report import counts_sentence, verdict_word
 from .algebra.runner import Settings, available_cores, check_laws
+from .cli.common import print_table
 from .cli.syntax_cmds import definition_summary
 from .equivalence import compare
 from .loader import explore_definition, explore_term
@@ -71,7 +72,7 @@ def paper(console: Console, examples: str) -> None:
         head = row["name"] + (f"[{', '.join(row['params'])}]" if row["params"] else "")
         table.add_row(head, f"{', '.join(row['ins']) or '-'} | {', '.join(row['outs']) or '-'}",
                       ", ".join(row["results"]) or "-", " ".join(row["operators"]))
-    console.print(table)
+    print_table(console, table)
 
 
 def analysis(console: Console, examples: str, out: str) -> None:
@@ -90,11 +91,11 @@ def analysis(console: Console, examples: str, out: str) -> None:
         rate = f"{exp.lts.num_states / exp.seconds:,.0f}" if exp.seconds else "-"
         table.add_row(name, str(a.states), str(a.transitions), _yes(a.can_succeed),
                       _yes(a.can_abort), _yes(a.can_get_stuck), _yes(a.must_terminate), rate)
-    console.print(table)
+    print_table(console, table)
     both = explore_definition(prog, "Both16")
     ticks = _ticks_before_writes(both)
-    console.print(f"(16): on every path T1 writes a and T2 writes b after {sorted(ticks)} "
-                  "tick(s): their last processes start at the same tick.")
+    console.print(f"(16): on every path T1 writes a and T2 writes b after "
+                  f"{_ticks_text(ticks)}: their last processes start at the same tick.")
     relay = explore_definition(prog, "Relay15")
     dot = lts_to_dot(relay.lts, "Relay15", relay.describe)
     os.makedirs(out, exist_ok=True)
@@ -107,6 +108,19 @@ def analysis(console: Console, examples: str, out: str) -> None:
     else:
         console.print(f"wrote {os.path.join(out, 'relay15.dot')} (install graphviz to get "
                       "the SVG)")
+
+
+def _ticks_text(ticks: set[int]) -> str:
+    """``{3}`` -> ``3 ticks``; ``{1, 2}`` -> ``1 or 2 ticks``; ``{1}`` -> ``1 tick``.
+
+    >>> _ticks_text({3}), _ticks_text({1}), _ticks_text({2, 1})
+    ('3 ticks', '1 tick', '1 or 2 ticks')
+    """
+    if not ticks:
+        return "no tick at all (neither is written)"
+    shown = sorted(ticks)
+    numbers = ", ".join(str(t) for t in shown[:-1]) + (" or " if len(shown) > 1 else "")
+    return f"{numbers}{shown[-1]} tick{'s' * (shown != [1])}"
 
 
 def _ticks_before_writes(exp) -> set[int]:  # type: ignore[no-untyped-def]
@@ -153,7 +167,7 @@ def algebra(console: Console) -> None:
                       "=" if r.law.claim == "equal" else "No",
                       verdict_word(r, "strong"),
                       f"[{style}]{ {True: 'yes', False: 'NO', None: '?'}[agree] }[/]")
-    console.print(table)
+    print_table(console, table)
     console.print(f"Under strong bisimilarity: {counts_sentence(results)} "
                   f"({settings.describe()}; {time.perf_counter() - began:.0f} s). "
                   "docs/laws.md has every counterexample (and the full tier).")
@@ -190,13 +204,14 @@ def kernel(console: Console, out: str) -> None:
     console.rule("[bold]3. Plans running on the kernel (virtual time)")
     began = time.perf_counter()
     rows = run(os.path.join(out, "robots"), formats=("svg",))
+    about = {ex.name: ex.about for ex in kdemo.EXAMPLES}
     table = Table()
-    for col in ("example", "status", "virtual time", "events", "timeline"):
+    for col in ("example", "status", "virtual time", "events", "what it shows", "timeline"):
         table.add_column(col)
     for name, status, t, events in rows:
-        table.add_row(name, status, f"{t:g}", str(events),
+        table.add_row(name, status, f"{t:g}", str(events), about.get(name, ""),
                       os.path.join(out, "robots", f"{name}.svg"))
-    console.print(table)
+    print_table(console, table)
     console.print(f"{len(rows)} plans ran in {time.perf_counter() - began:.1f} s of wall time")
 
 

@@ -33,6 +33,7 @@ __all__ = [
     "RSValueError",
     "Span",
     "render_diagnostic",
+    "source_lines",
 ]
 
 
@@ -122,20 +123,40 @@ class RSTypeError(RSError, TypeError):
     """An argument of the API has a wrong type (the message names the argument)."""
 
 
-def render_diagnostic(diag: Diagnostic, source: str | None) -> str:
-    """Render ``diag`` as ``FILE:LINE:COL: severity: message`` plus a caret excerpt."""
+def source_lines(source: str) -> list[str]:
+    """``source`` split into lines as the lexer counts them (only ``\\n`` ends a line;
+    ``"\\f"``, ``"\\u2028"``... end none), for :func:`render_diagnostic`."""
+    return source.split("\n")
+
+
+def render_diagnostic(diag: Diagnostic, source: str | list[str] | None) -> str:
+    """Render ``diag`` as ``FILE:LINE:COL: severity: message`` plus a caret excerpt.
+
+    ``source`` is the text the span points into, or its :func:`source_lines` (split
+    once when many diagnostics are rendered).  Tabs are shown as spaces to the next
+    multiple of 4, and the caret is placed under the character the column counts.
+
+    >>> d = Diagnostic("error", "undefined 'Foo'", Span("p.rs", 1, 6, 1, 9))
+    >>> print(render_diagnostic(d, "\\tA ; Foo"))
+    p.rs:1:6: error: undefined 'Foo'
+            A ; Foo
+                ^~~
+    """
     span = diag.span
     head = f"{span.file}:{span.line}:{span.col}: {diag.severity}: {diag.message}"
     if source is None or span.line <= 0:
         return head
-    lines = source.split("\n")  # as the lexer counts lines: "\f", "\u2028"... end none
+    lines = source_lines(source) if isinstance(source, str) else source
     if span.line > len(lines):
         return head
-    text = lines[span.line - 1].removesuffix("\r").expandtabs(4)
-    col = max(span.col, 1)
-    width = 1
+    raw = lines[span.line - 1].removesuffix("\r")
+    text = raw.expandtabs(4)
+    col = min(max(span.col, 1), len(raw) + 1)
+    end = col + 1
     if span.end_line == span.line and span.end_col > span.col:
-        width = span.end_col - span.col
-    width = max(1, min(width, len(text) - col + 1))
-    caret = " " * (col - 1) + "^" + "~" * (width - 1)
+        end = min(span.end_col, len(raw) + 1)
+    # columns count characters of the raw line; the excerpt shows tabs expanded
+    start_x = len(raw[: col - 1].expandtabs(4))
+    end_x = max(len(raw[: end - 1].expandtabs(4)), start_x + 1)
+    caret = " " * start_x + "^" + "~" * (end_x - start_x - 1)
     return f"{head}\n    {text}\n    {caret}"

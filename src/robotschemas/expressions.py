@@ -111,7 +111,7 @@ def evaluate(e: A.Expr, env: Mapping[str, Value]) -> Value:
             raise RSRuntimeError(f"unary '{e.op}' needs a number, got {_type_name(v)}", e.span)
         return -v if e.op == "-" else +v
     if isinstance(e, A.BinOp):
-        return _binop(e, env)
+        return _representable(_binop(e, env), e)
     if isinstance(e, A.Call):
         return _call(e, env)
     raise TypeError(f"not an expression: {e!r}")
@@ -186,9 +186,20 @@ def _binop(e: A.BinOp, env: Mapping[str, Value]) -> Value:
     raise RSRuntimeError(f"unknown operator '{op}'", e.span)
 
 
-#: the largest integer a power may build (in bits): ``(10^6)^10000`` is refused at once
-#: rather than computed for minutes
-_MAX_BITS = 100_000
+#: the largest integer a result may be (in bits), so that every value can be written
+#: out in decimal (Python converts at most 4,300 digits, about 14,284 bits);
+#: ``(10^6)^10000`` is refused at once rather than computed for minutes
+_MAX_BITS = 14_000
+
+
+def _representable(v: Value, e: A.Expr) -> Value:
+    """``v``, unless it is an infinite or NaN float or an integer past ``_MAX_BITS``
+    (``1e308 * 10``, ``(10^4000) * (10^4000)``): those are "number too large"."""
+    if isinstance(v, float) and not math.isfinite(v):
+        raise RSRuntimeError("number too large", e.span)
+    if isinstance(v, int) and not isinstance(v, bool) and v.bit_length() > _MAX_BITS:
+        raise RSRuntimeError("number too large", e.span)
+    return v
 
 _ORDER: dict[str, Callable[[Any, Any], bool]] = {
     "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,

@@ -22,6 +22,7 @@ Examples
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -123,13 +124,26 @@ def resolve_target(program: A.Program, name: str | None, expr: str | None, *,
         raise RSError("give a definition name or a term with -e")
     info = model.schemas.get(name)
     if info is None:
-        known = ", ".join(model.definitions()[:12])
-        raise RSError(f"'{name}' is not defined in this file (definitions: {known})")
+        raise RSError(_undefined(model, name))
     if info.params:
         example = f"{name}[{', '.join('1' for _ in info.params)}]"
         raise RSError(f"'{name}' takes parameters ({', '.join(info.params)}); "
                       f"explore an instance with -e '{example}'")
     return model, A.Instance(name, results=info.result_names if results else ())
+
+
+def _undefined(model: Any, name: str) -> str:
+    """What to say about a NAME on the command line that the file does not define: a
+    "did you mean" among its definitions, like a wrong name in the source gets."""
+    defs = model.definitions()
+    message = f"'{name}' is not defined in this file"
+    close = difflib.get_close_matches(name, list(model.schemas), n=1)
+    if close:
+        message += f"; did you mean '{close[0]}'?"
+    if not defs:
+        return message + " (it has no definitions)"
+    shown = ", ".join(defs[:12]) + (f", ... ({len(defs)} in all)" if len(defs) > 12 else "")
+    return f"{message} (definitions: {shown})"
 
 
 def program_of(program: A.Program | str, file: str = "<input>") -> A.Program:

@@ -15,7 +15,8 @@ Every strategy generates only ASTs that the notation can express, so printing an
 gives the same AST back: no negative :class:`~robotschemas.syntax.ast.Num` (``-3`` is
 ``Unary("-", Num(3))``), no infinite or NaN floats, no names that are reserved words,
 ``true``/``false`` or (for schemas) primitive names, a one-component network always with
-a ``connect`` block (``( T )`` alone is grouping), port lists always in pairs.
+a ``connect`` block (``( T )`` alone is grouping), port lists of instances always in
+pairs (a head may give its input list alone).
 
 :func:`terms` and :func:`programs` are *syntactically* valid (they may name undefined
 schemas); :func:`closed_terms` are also *statically* valid: wrapped as a definition they
@@ -372,15 +373,18 @@ def domains() -> st.SearchStrategy[A.Domain]:
 
 
 def heads(names: st.SearchStrategy[str] | None = None) -> st.SearchStrategy[A.Head]:
-    """``Name[params](ins)(outs)<results>`` with every part optional."""
+    """``Name[params](ins)(outs)<results>`` with every part optional (and ``(ins)``
+    alone)."""
     name_st = names if names is not None else identifiers()
     small = st.lists(identifiers(3), max_size=2).map(tuple)
     results = st.one_of(st.none(), st.lists(
         st.builds(A.ResultSpec, identifiers(3), st.one_of(st.none(), domains())), max_size=2
     ).map(tuple))
+    # a head may give only its input list, ``Locate[m](a) <si>`` (outs is then None)
+    ports = st.one_of(_port_lists(identifiers(3)),
+                      st.lists(identifiers(3), max_size=2).map(lambda xs: (tuple(xs), None)))
     return st.builds(lambda n, pa, pl, r: A.Head(n, pa, pl[0], pl[1], r),
-                     name_st, st.one_of(st.none(), small), _port_lists(identifiers(3)),
-                     results)
+                     name_st, st.one_of(st.none(), small), ports, results)
 
 
 def _automata() -> st.SearchStrategy[A.AutomatonDecl]:

@@ -60,7 +60,7 @@ def test_check_warnings_do_not_fail(here: Path, capsys: Capture) -> None:
     name = write(here / "w.rs", "X[p] = IN[p]<v>\n")
     assert main(["check", name]) == 0
     out = capsys.readouterr()
-    assert out.out == "w.rs: ok (1 definitions, 1 warning)\n"
+    assert out.out == "w.rs: ok (1 definition, 1 warning)\n"
     assert out.err.startswith("w.rs:1:11: warning: 'p' names a port here")
 
 
@@ -100,7 +100,8 @@ def test_check_stdin(monkeypatch: pytest.MonkeyPatch, capsys: Capture) -> None:
     (lambda d: None, "rs: error: cannot read nope.rs: no such file\n"),
     (lambda d: (d / "nope.rs").mkdir(), "rs: error: cannot read nope.rs: it is a directory\n"),
     (lambda d: (d / "nope.rs").write_bytes(b"\xff\xfe"),
-     "rs: error: cannot read nope.rs: not UTF-8 text (invalid start byte)\n"),
+     "nope.rs:1:1: error: not UTF-8 text (invalid start byte 0xff)\n    \ufffd\ufffd\n"
+     "    ^\n"),
 ])
 def test_unreadable_files(here: Path, capsys: Capture, setup: object, message: str) -> None:
     setup(here)  # type: ignore[operator]

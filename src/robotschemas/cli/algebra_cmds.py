@@ -15,6 +15,7 @@ from .common import (
     importer_options,
     load,
     positive,
+    print_table,
 )
 
 __all__ = ["register"]
@@ -138,18 +139,18 @@ def _table(results: list[Any], settings: Any) -> None:
         table.add_row(r.law.name, f"{r.law.lhs} = {r.law.rhs}",
                       "=" if r.law.claim == "equal" else "No/≠",
                       *(verdict_word(r, e) for e in eqs), f"[{style}]{word}[/]")
-    Console(width=None if sys.stdout.isatty() else 200).print(table)
+    print_table(Console(), table)
 
 
 def cmd_simplify(args: argparse.Namespace) -> int:
     from ..algebra.rewrite import normalize, unused_rules
-    from ..loader import resolve_target
     from ..syntax.printer import format_term
+    from .common import resolve
 
     if (args.name is None) == (args.expr is None):
         raise CommandError("rs: error: give either a definition NAME or -e TERM")
     loaded = load(args.file, options=importer_options(args))
-    model, term = resolve_target(loaded.program, args.name, args.expr)
+    model, term = resolve(loaded, args.name, args.expr)
     if args.name is not None:
         body = model.schemas[args.name].body
         assert body is not None

@@ -1,26 +1,42 @@
-"""Helpers shared by the ``rs`` subcommands: loading files, printing diagnostics."""
+"""Helpers shared by the ``rs`` subcommands: loading files, printing diagnostics, and
+the argparse types that check every number on the command line where it is parsed
+(finite, in range)."""
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NoReturn
 
-from ..errors import Diagnostic, RSSyntaxError, render_diagnostic
-from ..loader import translate
+from ..errors import (
+    Diagnostic,
+    RSError,
+    RSStaticError,
+    RSSyntaxError,
+    render_diagnostic,
+    source_lines,
+)
 from ..syntax import ast as A
 from ..syntax.check import CheckResult, check_program
 from ..syntax.parser import parse_program
+from .files import read_text
 
-__all__ = ["CommandError", "Loaded", "add_importer_options", "at_least_one", "emit_json",
-           "importer_options", "load", "non_negative", "positive", "print_diagnostics",
-           "read_text"]
+__all__ = ["MAX_COUNT", "MAX_SHOWN", "CommandError", "Loaded", "add_importer_options",
+           "at_least_one", "emit_json", "finite", "importer_options", "load", "non_negative",
+           "positive", "print_diagnostics", "print_table", "read_text",
+           "report_target_errors", "resolve", "whole"]
+
+#: at most this many diagnostics are printed; a count of the rest follows
+MAX_SHOWN = 100
+#: the largest count or bound an option takes (what a 64-bit integer holds)
+MAX_COUNT = 2**63 - 1
 
 
-class CommandError(Exception):
+class CommandError(RSError):
     """Stop the command with ``message`` on stderr and exit ``code``."""
 
     def __init__(self, message: str, code: int = 2) -> None:
@@ -37,42 +53,45 @@ class Loaded:
     check: CheckResult
 
 
-def read_text(path: str) -> str:
-    if path == "-":
-        return sys.stdin.read()
-    try:
-        with open(path, encoding="utf-8") as f:
-            return f.read()
-    except FileNotFoundError:
-        raise CommandError(f"rs: error: cannot read {path}: no such file") from None
-    except IsADirectoryError:
-        raise CommandError(f"rs: error: cannot read {path}: it is a directory") from None
-    except UnicodeDecodeError as e:
-        raise CommandError(f"rs: error: cannot read {path}: not UTF-8 text ({e.reason})") \
-            from None
-    except OSError as e:
-        raise CommandError(f"rs: error: cannot read {path}: {e.strerror}") from None
-
-
-def print_diagnostics(diags: list[Diagnostic], source: str | None,
-                      path: str | None = None) -> None:
-    """Print ``diags`` with excerpts of ``source`` (the text of ``path``); a diagnostic
-    located in another file (a models file, a control library) quotes that file."""
-    for d in diags:
-        text = source
-        if path is not None and d.span.file not in (path, "<stdin>"):
-            try:
-                with open(d.span.file, encoding="utf-8") as f:
-                    text = f.read()
-            except (OSError, UnicodeDecodeError):
-                text = None
-        sys.stderr.write(render_diagnostic(d, text) + "\n")
+def print_diagnostics(diags: Sequence[Diagnostic], source: str | None,
+                      path: str | None = None, *, expr: str | None = None,
+                      limit: int = MAX_SHOWN) -> None:
+    """Print ``diags`` with excerpts of ``source`` (the text of ``path``): a diagnostic
+    located in another file (a models file, a control library) quotes that file, one in
+    ``<-e>`` the ``-e`` text ``expr``.  The first ``limit``, then a count of the rest.
+    """
+    lines = source_lines(source) if source is not None else None
+    quoted: dict[str, list[str] | None] = {"<-e>": source_lines(expr) if expr else None}
+    out = sys.stderr
+    for d in diags[:limit]:
+        text = lines
+        where = d.span.file
+        if where == "<-e>" or (path is not None and where not in (path, "<stdin>")):
+            if where not in quoted:
+                try:
+                    quoted[where] = source_lines(read_text(where))
+                except RSError:
+                    quoted[where] = None
+            text = quoted[where]
+        out.write(render_diagnostic(d, text) + "\n")
+    rest = diags[limit:]
+    if rest:
+        errors = sum(d.severity == "error" for d in rest)
+        parts = [f"{errors} more error{'s' * (errors != 1)}"] if errors else []
+        others = len(rest) - errors
+        if others:
+            parts.append(f"{others} more warning{'s' * (others != 1)} or note"
+                         f"{'s' * (others != 1)}")
+        out.write(f"rs: {' and '.join(parts)} not shown (the first {limit} are above; "
+                  "rs check --json lists every one)\n")
 
 
 def load(path: str, *, require_clean: bool = True, quiet: bool = False,
          options: Mapping[str, Any] | None = None) -> Loaded:
     """Read, parse and check ``path`` (through its front end, if its suffix has one,
     with ``options``); on errors print them and stop with code 2."""
+    from ..loader import translate
+
     original = read_text(path)
     name = "<stdin>" if path == "-" else path
     try:
@@ -101,8 +120,48 @@ def load(path: str, *, require_clean: bool = True, quiet: bool = False,
     return Loaded(name, source, program, result)
 
 
+def resolve(loaded: Loaded, name: str | None, expr: str | None, *,
+            results: bool = False) -> tuple[Any, A.Term]:
+    """The checked model and the term of definition ``name`` or of the ``-e`` text
+    ``expr`` in ``loaded``; errors are printed (an error in ``-e`` quoting the ``-e``
+    text) and stop the command with code 2."""
+    from ..loader import resolve_target
+
+    diags: list[Diagnostic]
+    try:
+        return resolve_target(loaded.program, name, expr, results=results)
+    except RSStaticError as e:
+        diags = e.diagnostics
+    except RSSyntaxError as e:
+        diags = [e.diagnostic]
+    report_target_errors(diags, loaded, expr)
+
+
+def report_target_errors(diags: Sequence[Diagnostic], loaded: Loaded,
+                         expr: str | None) -> NoReturn:
+    """Print errors found resolving a target (in the file or in the ``-e`` text) and
+    stop with code 2."""
+    print_diagnostics(diags, loaded.source, expr=expr)
+    raise CommandError("", 2)
+
+
 def emit_json(obj: Any) -> None:
     sys.stdout.write(json.dumps(obj, indent=2, sort_keys=False) + "\n")
+
+
+def print_table(console: Any, table: Any) -> None:
+    """Print a rich ``table`` on ``console``: on a terminal at the terminal's width;
+    otherwise (a pipe, a file) at the table's natural width, so that nothing is cut at
+    80 columns."""
+    if console.is_terminal:
+        console.print(table)
+        return
+    from rich.console import Console
+    from rich.measure import Measurement
+
+    natural = Measurement.get(console, console.options.update(max_width=10_000), table)
+    Console(width=max(natural.maximum, 20), file=console.file,
+            color_system=console.color_system, no_color=console.no_color).print(table)
 
 
 # ------------------------------------------------------------ front-end options
@@ -135,30 +194,67 @@ def importer_options(args: argparse.Namespace) -> dict[str, Any]:
 # ------------------------------------------------------------ argument types
 
 def at_least_one(text: str) -> int:
-    """An argparse type: a whole number >= 1 (a bound, a count)."""
+    """An argparse type: a whole number >= 1 (a bound, a count).
+
+    >>> at_least_one("20000")
+    20000
+    >>> at_least_one("0")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: must be at least 1, got 0
+    """
     try:
-        value = int(text)
+        value = int(text.strip().replace("_", ""))
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
     if value < 1:
-        raise argparse.ArgumentTypeError("must be at least 1")
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    if value > MAX_COUNT:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_COUNT}, got {text}")
     return value
 
 
-def non_negative(text: str) -> float:
-    """An argparse type: a number >= 0 (a time)."""
+def whole(text: str) -> int:
+    """An argparse type: any whole number that a 64-bit integer holds (a seed)."""
+    try:
+        value = int(text.strip().replace("_", ""))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if abs(value) > MAX_COUNT:
+        raise argparse.ArgumentTypeError(f"must be between -{MAX_COUNT} and {MAX_COUNT}")
+    return value
+
+
+def finite(text: str) -> float:
+    """An argparse type: a finite number (``inf``, ``nan`` and ``1e400`` are refused).
+
+    >>> finite("2.5"), finite("1e3")
+    (2.5, 1000.0)
+    >>> finite("nan")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: expected a finite number, got 'nan'
+    """
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError("must not be negative")
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
     return value
 
 
+def non_negative(text: str) -> float:
+    """An argparse type: a finite number >= 0 (a time)."""
+    value = finite(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must not be negative, got {text}")
+    return value + 0.0  # -0.0 is 0
+
+
 def positive(text: str) -> float:
-    """An argparse type: a number > 0 (a scale)."""
+    """An argparse type: a finite number > 0 (a scale, a time budget)."""
     value = non_negative(text)
     if value == 0:
-        raise argparse.ArgumentTypeError("must be positive")
+        raise argparse.ArgumentTypeError(f"must be positive, got {text}")
     return value

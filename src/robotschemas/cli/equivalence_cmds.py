@@ -10,7 +10,6 @@ The modules that do the work are imported when a command runs, not when ``rs`` s
 from __future__ import annotations
 
 import argparse
-import os
 import signal
 import sys
 from collections.abc import Iterator
@@ -20,6 +19,7 @@ from types import FrameType
 from typing import TYPE_CHECKING, Any
 
 from .common import CommandError, emit_json, non_negative
+from .files import Outputs
 from .semantics_cmds import add_exploration_options
 
 if TYPE_CHECKING:
@@ -243,15 +243,14 @@ def _report_equal(args: argparse.Namespace, ops: list[_Operand], ltss: list[LTS]
 
 def _equal_algebraic(args: argparse.Namespace, ops: list[_Operand]) -> int:
     from ..algebra.rewrite import normalize
-    from ..loader import resolve_target
     from ..syntax.printer import format_term
-    from .common import importer_options, load
+    from .common import importer_options, load, resolve
 
     loaded = load(args.file, options=importer_options(args))
     results = []
     for op in ops:
         name, expr = (op.text, None) if op.kind == "name" else (None, op.text)
-        model, term = resolve_target(loaded.program, name, expr)
+        model, term = resolve(loaded, name, expr)
         if name is not None:
             info = model.schemas[name]
             assert info.body is not None
@@ -285,9 +284,7 @@ def cmd_minimize(args: argparse.Namespace) -> int:
         check_method(args.equiv, args.method)  # before exploring
     except ValueError as e:
         raise CommandError(f"rs: error: --{e}") from None
-    outputs = [p for p in (args.aut, args.dot, args.svg) if p]
-    for path in outputs:
-        _check_output(path, args.file)
+    outputs = Outputs([args.file], {"--aut": args.aut, "--dot": args.dot, "--svg": args.svg})
     aut = _is_aut(args.file)
     if aut and (args.name or args.expr):
         raise CommandError("rs: error: an .aut file takes no NAME or -e")
@@ -320,7 +317,7 @@ def cmd_minimize(args: argparse.Namespace) -> int:
     except _TimeUp:
         raise CommandError(f"rs: error: not finished within --timeout {args.timeout:g} s "
                            f"(stopped while {stage}); nothing written", UNDECIDED) from None
-    _write_outputs(args, small, where)
+    _write_outputs(args, small, where, outputs)
     out = {"states": lts.num_states, "transitions": lts.num_transitions,
            "reachable_only": not args.no_reach,
            "file_states": whole.num_states,
@@ -343,24 +340,12 @@ def cmd_minimize(args: argparse.Namespace) -> int:
     return 0
 
 
-def _check_output(path: str, source: str) -> None:
-    """Refuse to write over the file the command reads, or into a missing folder."""
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise CommandError(f"rs: error: cannot write {path}: no such folder {folder}")
-    if os.path.exists(path) and os.path.exists(source) and os.path.samefile(path, source):
-        raise CommandError(f"rs: error: {path} is the input file; give another output "
-                           "name")
-
-
-def _write_outputs(args: argparse.Namespace, small: LTS, where: str) -> None:
+def _write_outputs(args: argparse.Namespace, small: LTS, where: str,
+                   outputs: Outputs) -> None:
     if args.aut:
         from ..equivalence.aut import write_aut
 
-        try:
-            write_aut(small, args.aut)
-        except OSError as e:
-            raise CommandError(f"rs: error: cannot write {args.aut}: {e.strerror}") from None
+        outputs.write("--aut", lambda path: write_aut(small, path))
     if args.dot or args.svg:
         from ..viz.dot import large_picture_note, lts_to_dot, render_svg
 
@@ -368,12 +353,6 @@ def _write_outputs(args: argparse.Namespace, small: LTS, where: str) -> None:
         if note:
             sys.stderr.write(f"rs: note: {note}\n")
         text = lts_to_dot(small, f"{where} minimised ({args.equiv})")
-        for path, svg in ((args.dot, False), (args.svg, True)):
-            if path:
-                body = render_svg(text) if svg else text
-                try:
-                    with open(path, "w", encoding="utf-8") as fh:
-                        fh.write(body)
-                except OSError as e:
-                    raise CommandError(f"rs: error: cannot write {path}: {e.strerror}") \
-                        from None
+        for option, svg in (("--dot", False), ("--svg", True)):
+            if option in outputs:
+                outputs.write_text(option, render_svg(text) if svg else text)

@@ -13,7 +13,7 @@ import hashlib
 import sys
 from typing import Any
 
-from ..errors import RSError, RSStaticError
+from ..errors import RSError, RSStaticError, RSSyntaxError
 from ..expressions import format_value
 from .common import (
     CommandError,
@@ -24,8 +24,10 @@ from .common import (
     load,
     non_negative,
     positive,
-    print_diagnostics,
+    report_target_errors,
+    whole,
 )
+from .files import Outputs
 
 __all__ = ["register"]
 
@@ -38,8 +40,9 @@ def register(sub: Any) -> None:
     p.add_argument("name", nargs="?", help="the definition to run")
     p.add_argument("-e", dest="expr", metavar="TERM", help="run this term instead")
     p.add_argument("--schemas", action="append", default=[], metavar="MODULE.py",
-                   help="Python module with the schemas, environment and world (repeatable)")
-    p.add_argument("--seed", type=int, default=0, metavar="N",
+                   help="Python module with the schemas, environment and world "
+                   "(repeatable); it is imported, so it runs code: use only files you trust")
+    p.add_argument("--seed", type=whole, default=0, metavar="N",
                    help="seed of RAN, automaton choices and the schemas' randomness "
                    "(default 0)")
     p.add_argument("--until", type=non_negative, metavar="T", help="stop at time T")
@@ -98,6 +101,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     if (args.name is None) == (args.expr is None):
         raise CommandError("rs: error: give either a definition NAME or -e TERM")
+    outputs = Outputs([args.file, *args.schemas, *getattr(args, "models", []),
+                       *getattr(args, "controls", [])],
+                      {"--trace": args.trace, "--timeline": args.timeline,
+                       "--html": getattr(args, "html", None)})
     loaded = load(args.file, options=importer_options(args))
     schemas = _schemas(args.schemas)
     live: Any = None
@@ -116,8 +123,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     except RSStaticError as e:
         if args.serve:
             live.close()
-        print_diagnostics(e.diagnostics, loaded.source)
-        raise CommandError("", 2) from None
+        report_target_errors(e.diagnostics, loaded, args.expr)
+    except RSSyntaxError as e:
+        if args.serve:
+            live.close()
+        report_target_errors([e.diagnostic], loaded, args.expr)
     except BaseException:
         if args.serve:
             live.close()
@@ -130,17 +140,17 @@ def cmd_run(args: argparse.Namespace) -> int:
         page = trace_page(result.trace, source=PlanSource(loaded.path, None,
                                                           program=loaded.program))
         if args.html:
-            write_page(args.html, page)
+            outputs.write("--html", lambda path: write_page(path, page))
             wrote.append(f"page {args.html}")
         if args.serve:
             live.finish(page, {k: v for k, v in result.trace.header.items()})
     if args.trace:
-        result.trace.save(args.trace)
+        outputs.write("--trace", result.trace.save)
         wrote.append(f"trace {args.trace}")
     if args.timeline:
         from ..viz.timeline import draw_timeline
 
-        draw_timeline(result.trace, args.timeline)
+        outputs.write("--timeline", lambda path: draw_timeline(result.trace, path))
         wrote.append(f"timeline {args.timeline}")
     for w in result.warnings:
         sys.stderr.write(f"rs: warning: {w}\n")
@@ -227,8 +237,7 @@ def cmd_conform(args: argparse.Namespace) -> int:
     try:
         result = conforms(loaded.program, name, trace, term=term, max_states=args.max_states)
     except RSStaticError as e:
-        print_diagnostics(e.diagnostics, loaded.source)
-        raise CommandError("", 2) from None
+        report_target_errors(e.diagnostics, loaded, term)
     except RSError as e:
         raise CommandError(f"rs: error: {e}") from None
     if args.json:

@@ -16,6 +16,7 @@ from typing import Any, NoReturn, Protocol
 from .. import __version__
 from ..errors import RSError
 from .common import CommandError
+from .files import FileError
 
 __all__ = ["main"]
 
@@ -79,6 +80,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if e.message:
             sys.stderr.write(e.message.rstrip("\n") + "\n")
         return e.code
+    except FileError as e:
+        sys.stderr.write(e.message.rstrip("\n") + "\n")
+        return 2
     except RSError as e:
         sys.stderr.write(f"rs: error: {e}\n")
         return 2

@@ -6,14 +6,9 @@ import argparse
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ..errors import RSError, RSStaticError
-from ..loader import resolve_target
-from ..semantics.analysis import analyse, parse_trace, stuck_states
-from ..semantics.compile import Compiler
-from ..semantics.explore import Exploration, Progress, explore
-from ..semantics.lts import ABORT, OK
+from ..errors import RSError
 from .common import (
     CommandError,
     add_importer_options,
@@ -21,10 +16,15 @@ from .common import (
     emit_json,
     importer_options,
     load,
-    print_diagnostics,
+    resolve,
 )
+from .files import Outputs
 
-__all__ = ["add_exploration_options", "explore_target", "register"]
+if TYPE_CHECKING:
+    from ..semantics.explore import Exploration, Progress
+
+__all__ = ["add_exploration_options", "explore_resolved", "explore_target", "load_target",
+           "register"]
 
 
 def add_exploration_options(p: argparse.ArgumentParser) -> None:
@@ -95,14 +95,25 @@ def _progress(enabled: bool, what: str) -> Iterator[Progress | None]:
 def explore_target(path: str, name: str | None, expr: str | None,
                    args: argparse.Namespace, show_progress: bool = True) -> Exploration:
     """Load ``path``, resolve NAME or ``-e TERM`` and explore it with the options."""
+    model, term = load_target(path, name, expr, importer_options(args))
+    return explore_resolved(model, term, name, args, show_progress)
+
+
+def load_target(path: str, name: str | None, expr: str | None,
+                options: dict[str, Any] | None = None) -> tuple[Any, Any]:
+    """The checked model of ``path`` (read with the front-end ``options``) and the term
+    of NAME or ``-e TERM`` in it."""
     if (name is None) == (expr is None):
         raise CommandError("rs: error: give either a definition NAME or -e TERM")
-    loaded = load(path, options=importer_options(args))
-    try:
-        model, term = resolve_target(loaded.program, name, expr)
-    except RSStaticError as e:
-        print_diagnostics(e.diagnostics, None)
-        raise CommandError("", 2) from None
+    return resolve(load(path, options=options), name, expr)
+
+
+def explore_resolved(model: Any, term: Any, name: str | None, args: argparse.Namespace,
+                     show_progress: bool = True) -> Exploration:
+    """Explore ``term`` of ``model`` with the exploration options of ``args``."""
+    from ..semantics.compile import Compiler
+    from ..semantics.explore import explore
+
     compiler = Compiler(model)
     node = compiler.term(term)
     what = name or "the term"
@@ -123,12 +134,17 @@ def _report_problems(exp: Exploration) -> None:
 
 
 def cmd_lts(args: argparse.Namespace) -> int:
+    from ..semantics.analysis import stuck_states
+    from ..semantics.lts import ABORT, OK
+
+    outputs = Outputs([args.file, *args.models, *args.controls],
+                      {"--aut": args.aut, "--dot": args.dot, "--svg": args.svg})
     exp = explore_target(args.file, args.name, args.expr, args, not args.json)
     lts = exp.lts
     if args.aut:
         from ..equivalence.aut import write_aut
 
-        write_aut(lts, args.aut)
+        outputs.write("--aut", lambda path: write_aut(lts, path))
     if args.dot or args.svg:
         from ..viz.dot import large_picture_note, lts_to_dot, render_svg, without_tau
 
@@ -139,9 +155,9 @@ def cmd_lts(args: argparse.Namespace) -> int:
         text = lts_to_dot(drawn, args.name or "term",
                           None if args.hide_tau else exp.describe)
         if args.dot:
-            _write(args.dot, text)
+            outputs.write_text("--dot", text)
         if args.svg:
-            _write(args.svg, render_svg(text))
+            outputs.write_text("--svg", render_svg(text))
     stuck = stuck_states(lts, exp.frontier)
     summary = {
         "states": lts.num_states,
@@ -170,14 +186,6 @@ def cmd_lts(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write(path: str, text: str) -> None:
-    try:
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(text)
-    except OSError as e:
-        raise RSError(f"cannot write {path}: {e.strerror}") from None
-
-
 def _yes_no(v: bool | None) -> str:
     return "inconclusive" if v is None else ("yes" if v else "no")
 
@@ -186,8 +194,17 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     if args.timed and args.untimed:
         raise CommandError("rs: error: --timed (ticks in the trace) needs the timed "
                            "semantics; drop --untimed")
+    from ..semantics.alphabet import alphabet, check_labels
+    from ..semantics.analysis import analyse, parse_trace
+
     trace = parse_trace(args.trace) if args.trace is not None else None
-    exp = explore_target(args.file, args.name, args.expr, args, not args.json)
+    model, term = load_target(args.file, args.name, args.expr, importer_options(args))
+    if trace is not None:
+        try:  # a label that cannot occur at all is a mistake, not an "impossible"
+            check_labels(trace, alphabet(model, term, timed=not args.untimed))
+        except RSError as e:
+            raise CommandError(f"rs: error: --trace: {e}") from None
+    exp = explore_resolved(model, term, args.name, args, not args.json)
     result = analyse(exp, trace, args.timed)
     _report_problems(exp)
     if args.json:

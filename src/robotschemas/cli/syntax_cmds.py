@@ -19,10 +19,21 @@ from .common import (
     emit_json,
     importer_options,
     print_diagnostics,
+    print_table,
     read_text,
 )
 
-__all__ = ["definition_summary", "register"]
+__all__ = ["definition_summary", "plural", "register"]
+
+
+def plural(n: int, word: str) -> str:
+    """``1 definition``, ``2 definitions``, ``0 automata`` (numbers with separators).
+
+    >>> plural(1, "definition"), plural(42, "definition"), plural(2, "automaton")
+    ('1 definition', '42 definitions', '2 automata')
+    """
+    many = "automata" if word == "automaton" else word + "s"
+    return f"{n:,} {word if n == 1 else many}"
 
 
 def register(sub: Any) -> None:
@@ -68,7 +79,7 @@ def cmd_check(args: argparse.Namespace) -> int:
         if ok:
             warn = sum(d.severity == "warning" for d in diags)
             extra = f", {warn} warning{'s' * (warn != 1)}" if warn else ""
-            sys.stdout.write(f"{name}: ok ({len(defs)} definitions{extra})\n")
+            sys.stdout.write(f"{name}: ok ({plural(len(defs), 'definition')}{extra})\n")
     return 0 if ok else 2
 
 
@@ -118,21 +129,32 @@ def operators_used(t: A.Term) -> list[str]:
 
 
 def definition_summary(model: Model) -> list[dict[str, Any]]:
+    """One row per definition, restriction and automaton, in file order."""
     rows = []
-    for name in model.definitions():
-        info = model.schemas[name]
-        body = info.body
-        assert body is not None
-        rows.append({
+    for name, info in model.schemas.items():
+        if info.kind not in ("defined", "restriction", "automaton"):
+            continue
+        row: dict[str, Any] = {
             "name": name,
             "kind": info.kind,
             "params": list(info.params),
             "ins": list(info.ins),
             "outs": list(info.outs),
             "results": list(info.result_names),
-            "operators": operators_used(body),
+            "operators": [],
             "line": info.span.line,
-        })
+        }
+        stmt = info.statement
+        if isinstance(stmt, A.AutomatonDecl):
+            moves = [i for i in stmt.items if isinstance(i, A.AutoTransition)]
+            states = {m.source.name for m in moves} | {m.target.name for m in moves}
+            states |= {i.state.name for i in stmt.items if isinstance(i, A.AutoInitial)}
+            row["states"] = len(states)
+            row["transitions"] = len(moves)
+        else:
+            assert info.body is not None
+            row["operators"] = operators_used(info.body)
+        rows.append(row)
     return rows
 
 
@@ -147,12 +169,20 @@ def cmd_defs(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{loaded.path}: {len(rows)} definitions", title_justify="left")
+    automata = sum(r["kind"] == "automaton" for r in rows)
+    title = plural(len(rows) - automata, "definition")
+    if automata:
+        title += f" and {plural(automata, 'automaton')}"
+    table = Table(title=f"{loaded.path}: {title}", title_justify="left")
     for col in ("name", "ports (in | out)", "results", "operators"):
         table.add_column(col)
     for r in rows:
         head = r["name"] + (f"[{', '.join(r['params'])}]" if r["params"] else "")
         ports = f"{', '.join(r['ins']) or '-'} | {', '.join(r['outs']) or '-'}"
-        table.add_row(head, ports, ", ".join(r["results"]) or "-", " ".join(r["operators"]))
-    Console().print(table)
+        what = " ".join(r["operators"])
+        if r["kind"] == "automaton":
+            what = (f"automaton: {plural(r['states'], 'state')}, "
+                    f"{plural(r['transitions'], 'transition')}")
+        table.add_row(head, ports, ", ".join(r["results"]) or "-", what)
+    print_table(Console(), table)
     return 0

@@ -295,6 +295,12 @@ def load_schemas(source: str | Path | ModuleType | Iterable[object]) -> SchemaSe
     """Collect the schemas, environments and world of a module (a path to a ``.py``
     file, or an imported module) or of an iterable of them.
 
+    A path is imported, so loading it **runs its code**: load only files you trust.  The
+    file may import modules from its own folder, which is put at the *end* of
+    ``sys.path`` while it loads, so that modules there never shadow the standard
+    library, the installed packages or robotschemas (a ``random.py`` beside it is not
+    what ``import random`` finds).
+
     Raises :class:`~robotschemas.errors.RSError` with one line (never a traceback) when
     the file cannot be loaded.
     """
@@ -324,7 +330,12 @@ def _import_file(path: Path) -> ModuleType:
         raise RSError(f"cannot load schemas from {path}: not a Python file")
     module = importlib.util.module_from_spec(spec)
     folder = str(path.resolve().parent)
-    sys.path.insert(0, folder)
+    # the file may import modules beside it, but its folder comes last on the path: a
+    # `random.py` or `robotschemas.py` there never shadows the standard library, the
+    # installed packages or robotschemas itself
+    added = folder not in sys.path
+    if added:
+        sys.path.append(folder)
     sys.modules[name] = module
     try:
         spec.loader.exec_module(module)
@@ -339,6 +350,7 @@ def _import_file(path: Path) -> ModuleType:
             from None
     finally:
         sys.modules.pop(name, None)
-        with contextlib.suppress(ValueError):
-            sys.path.remove(folder)
+        if added:
+            with contextlib.suppress(ValueError):
+                sys.path.remove(folder)
     return module

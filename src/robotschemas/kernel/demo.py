@@ -75,9 +75,10 @@ EXAMPLES: tuple[Example, ...] = (
     Example("alarm", "alarm.rs", "Alarm", "alarm.py", about="(37) rings 2 every 7 until "
             "cancelled at 30"),
     Example("trays-35", "trays.rs", "Line35", "trays.py", about="(35) one robot, one tray "
-            "at a time", signals=_trays),
-    Example("trays-36", "trays.rs", "Line36", "trays.py", about="(36) two robots at once",
+            "at a time; ends abort by design (Tray aborts when the feed is over)",
             signals=_trays),
+    Example("trays-36", "trays.rs", "Line36", "trays.py", about="(36) two robots at once; "
+            "ends abort by design (Tray aborts when the feed is over)", signals=_trays),
 )
 
 

@@ -12,6 +12,7 @@ Examples
 from __future__ import annotations
 
 import hashlib
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -89,7 +90,8 @@ def parse_input(text: str, constants: Mapping[str, Value] | None = None
     """``"PORT=VALUE@TIME"`` (``@TIME`` optional: 0) as ``(port, value, time)``.
 
     VALUE is an RS expression (``3``, ``2.5``, ``true``, ``"text"``, ``red``); a bare word
-    that is not a constant is taken as a string.
+    that is not a constant is taken as a string.  TIME is a finite number >= 0
+    (``inf``, ``nan`` and ``1e400`` are refused).
 
     >>> parse_input("s=1.5@2"), parse_input("b=true"), parse_input('m="cup"@0.5')
     (('s', 1.5, 2.0), ('b', True, 0.0), ('m', 'cup', 0.5))
@@ -105,12 +107,16 @@ def parse_input(text: str, constants: Mapping[str, Value] | None = None
     except ValueError:
         raise RSError(f"bad input {text!r}: the time {time_text!r} is not a number") \
             from None
+    if not math.isfinite(t):
+        raise RSError(f"bad input {text!r}: the time must be a finite number, not "
+                      f"{time_text.strip()!r}")
     if t < 0:
         raise RSError(f"bad input {text!r}: the time must not be negative")
     try:
         expr = parse_expr(value_text, "<input>")
-    except RSSyntaxError:
-        raise RSError(f"bad input {text!r}: {value_text!r} is not a value") from None
+    except RSSyntaxError as e:
+        raise RSError(f"bad input {text!r}: {value_text!r} is not a value ({e.message})") \
+            from None
     if isinstance(expr, A.Var) and expr.name not in (constants or {}) \
             and expr.name not in ("pi", "e"):
         return port, expr.name, t
@@ -142,8 +148,10 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     """
     if (name is None) == (term is None):
         raise RSError("give either a definition name or a term")
-    if time_scale <= 0:
-        raise RSError("the time scale must be positive")
+    _check_number("the time scale", time_scale, positive=True)
+    _check_number("the mean delay of RAN", ran_mean)
+    if until is not None:
+        _check_number("the stop time (until)", until)
     text = program if isinstance(program, str) else source
     prog = read_source(file or "<input>", program, options).program \
         if isinstance(program, str) else program
@@ -154,6 +162,9 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     for item in inputs:
         port, value, t = parse_input(item, model.enum_constants) if isinstance(item, str) \
             else item
+        _check_number(f"the time of input {port!r}", t)
+        if isinstance(value, float) and not math.isfinite(value):
+            raise RSError(f"input {port}={value}: the value must be a finite number")
         if port not in plan.ins:
             have = ", ".join(plan.ins) or "none"
             kind = "an output" if port in plan.outs else "not a port"
@@ -215,6 +226,17 @@ def run_file(path: str | Path, name: str | None = None, **options: Any) -> RunRe
     except OSError as e:
         raise RSError(f"cannot read {path}: {e.strerror}") from None
     return run(text, name, file=str(path), **options)
+
+
+def _check_number(what: str, value: float, positive: bool = False) -> None:
+    """Refuse a number that is not finite, negative, or (``positive``) zero."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise RSError(f"{what} must be a number, not {type(value).__name__}")
+    if not math.isfinite(value):
+        raise RSError(f"{what} must be a finite number, not {value}")
+    if value < 0 or (positive and value == 0):
+        raise RSError(f"{what} must be {'positive' if positive else 'at least 0'}, "
+                      f"not {value:g}")
 
 
 def _schema_set(schemas: Schemas) -> SchemaSet:

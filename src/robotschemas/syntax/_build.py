@@ -182,6 +182,11 @@ class Builder:
         ins, outs = children
         return self._part("ports", (ins.value, outs.value), children)
 
+    def head_ports(self, children: list[Any]) -> _Part:
+        """``(ins)(outs)``, or ``(ins)`` alone: the inputs, and no outputs written."""
+        outs = children[1].value if len(children) > 1 else None
+        return self._part("ports", (children[0].value, outs), children)
+
     def result_spec(self, children: list[Any]) -> A.ResultSpec:
         dom = children[2] if len(children) > 2 else None
         return A.ResultSpec(str(children[0]), dom, span=self._span(children))

@@ -86,40 +86,27 @@ def _ends_at_once(t: A.Term, instant: dict[str, bool], refs: list[A.Instance]
 
 
 def check_guarded(model: Model) -> list[Diagnostic]:
-    """Diagnostics for unguarded recursion and unguarded recurring operators."""
+    """Diagnostics for unguarded recursion and unguarded recurring operators.
+
+    Linear in the program's size: "can end at once" is a least fixpoint computed with a
+    worklist (a definition is looked at again only when one it starts changes), and
+    "reaches itself" is membership in a cycle of the "starts at once" graph, found with
+    one pass of Tarjan's strongly connected components.
+    """
     defs = {n: s.body for n, s in model.schemas.items() if s.body is not None}
-    instant = {n: False for n in defs}
-    for _ in range(len(defs) + 1):  # least fixpoint of "can end at once"
-        changed = False
-        for n, body in defs.items():
-            assert body is not None
-            v = starts_at_once(body, instant)
-            if v != instant[n]:
-                instant[n] = v
-                changed = True
-        if not changed:
-            break
+    instant = _instant_definitions(defs)
     edges: dict[str, list[A.Instance]] = {}
     for n, body in defs.items():
         assert body is not None
         refs: list[A.Instance] = []
         starts_at_once(body, instant, refs)
-        edges[n] = refs
+        edges[n] = [r for r in refs if r.name in defs]
+    component = _components({n: [r.name for r in rs] for n, rs in edges.items()})
     diags: list[Diagnostic] = []
     for n in defs:
-        # is n reachable from n along "starts at once" edges?
-        seen: set[str] = set()
-        stack = [(r.name, r) for r in edges[n]]
-        hit: A.Instance | None = None
-        while stack:
-            m, first = stack.pop()
-            if m == n:
-                hit = first
-                break
-            if m in seen or m not in edges:
-                continue
-            seen.add(m)
-            stack.extend((r.name, first) for r in edges[m])
+        # n reaches itself iff it starts at once a definition of its own strongly
+        # connected component (itself, or another member of a cycle through it)
+        hit = next((r for r in edges[n] if component[r.name] == component[n]), None)
         if hit is not None:
             diags.append(Diagnostic(
                 "error", f"unguarded recursion: '{n}' can reach itself before any process "
@@ -137,3 +124,76 @@ def check_guarded(model: Model) -> list[Diagnostic]:
                     "error", "unguarded ':;': both operands can end without taking a step, "
                     "so it would repeat forever", s.span))
     return diags
+
+
+def _instant_definitions(defs: dict[str, A.Term]) -> dict[str, bool]:
+    """Which definitions can end before any step: the least fixpoint, by worklist.
+
+    ``starts_at_once`` is monotone in ``instant`` (False -> True can only turn results
+    to True), so each definition changes at most once and is re-examined only when a
+    definition its body names has changed.
+    """
+    instant = dict.fromkeys(defs, False)
+    users: dict[str, list[str]] = {}
+    for n, body in defs.items():
+        for m in {s.name for s in A.subterms(body) if isinstance(s, A.Instance)}:
+            if m in defs:
+                users.setdefault(m, []).append(n)
+    todo = list(defs)
+    queued = set(todo)
+    while todo:
+        n = todo.pop()
+        queued.discard(n)
+        if not instant[n] and starts_at_once(defs[n], instant):
+            instant[n] = True
+            for u in users.get(n, ()):
+                if u not in queued and not instant[u]:
+                    queued.add(u)
+                    todo.append(u)
+    return instant
+
+
+def _components(graph: dict[str, list[str]]) -> dict[str, int]:
+    """Tarjan's strongly connected components, iteratively: node -> component number."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    comp: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    counter = 0
+    for root in graph:
+        if root in index:
+            continue
+        work = [(root, 0)]
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            v, i = work[-1]
+            succ = graph.get(v, ())
+            if i < len(succ):
+                work[-1] = (v, i + 1)
+                w = succ[i]
+                if w not in index:
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack.append(w)
+                    on_stack.add(w)
+                    work.append((w, 0))
+                elif w in on_stack:
+                    low[v] = min(low[v], index[w])
+                continue
+            work.pop()
+            if work:
+                parent = work[-1][0]
+                low[parent] = min(low[parent], low[v])
+            if low[v] == index[v]:
+                while True:
+                    w = stack.pop()
+                    on_stack.discard(w)
+                    comp[w] = index[v]
+                    if w == v:
+                        break
+    return comp
+

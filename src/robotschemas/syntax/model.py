@@ -14,6 +14,7 @@ Examples
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass, field
 
 from ..errors import Diagnostic, Span
@@ -157,19 +158,32 @@ def _set_domain(model: Model, spec: A.PortSpec, values: tuple[Value, ...],
 def _infer_ports(model: Model, defs: list[A.Definition]) -> None:
     """Fixpoint: ports of definitions without declared ports, from their bodies.
 
-    Starts from "no ports" and recomputes every body's interface until nothing changes
-    (recursive definitions need several rounds); the round count is bounded.
+    Starts from "no ports" and recomputes a body's interface whenever a definition it
+    names has changed (a worklist, so a chain of definitions costs one pass, in any file
+    order); the number of recomputations is bounded as a round-robin of
+    ``2 * len + 2`` rounds would be.
     """
     todo = [d for d in defs if not model.schemas[d.head.name].ports_declared]
-    for _ in range(2 * len(todo) + 2):
-        changed = False
-        for d in todo:
-            info = model.schemas[d.head.name]
-            iface = term_interface(d.body, model, strict=False)
-            if (iface.ins, iface.outs) != (info.ins, info.outs):
-                model.schemas[d.head.name] = SchemaInfo(
-                    info.name, info.kind, info.params, iface.ins, iface.outs, info.results,
-                    info.statement, ports_declared=False)
-                changed = True
-        if not changed:
-            break
+    pending = {d.head.name: d for d in todo}
+    users: dict[str, list[A.Definition]] = {}
+    for d in todo:
+        for m in {s.name for s in A.subterms(d.body) if isinstance(s, A.Instance)}:
+            if m in pending:
+                users.setdefault(m, []).append(d)
+    queue = deque(todo)
+    queued = set(pending)
+    budget = (2 * len(todo) + 2) * len(todo)
+    while queue and budget > 0:
+        budget -= 1
+        d = queue.popleft()
+        queued.discard(d.head.name)
+        info = model.schemas[d.head.name]
+        iface = term_interface(d.body, model, strict=False)
+        if (iface.ins, iface.outs) != (info.ins, info.outs):
+            model.schemas[d.head.name] = SchemaInfo(
+                info.name, info.kind, info.params, iface.ins, iface.outs, info.results,
+                info.statement, ports_declared=False)
+            for u in users.get(d.head.name, ()):
+                if u.head.name not in queued:
+                    queued.add(u.head.name)
+                    queue.append(u)

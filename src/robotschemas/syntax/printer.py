@@ -196,7 +196,9 @@ def _format_head(h: A.Head, space_results: bool = False) -> str:
     out = h.name
     if h.params is not None:
         out += "[" + ", ".join(h.params) + "]"
-    if h.ins is not None or h.outs is not None:
+    if h.ins is not None and h.outs is None:  # only the input list was written
+        out += "(" + ", ".join(h.ins) + ")"
+    elif h.ins is not None or h.outs is not None:
         out += "(" + ", ".join(h.ins or ()) + ")(" + ", ".join(h.outs or ()) + ")"
     if h.results is not None:
         out += (" <" if space_results else "<") + ", ".join(
