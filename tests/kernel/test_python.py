@@ -84,11 +84,18 @@ def test_the_decorator_forms() -> None:
     assert Beep.name == "Beep"
 
 
+async def hold_for_one(ctx: object) -> None:
+    return None
+
+
 def test_bad_declarations_are_refused_early() -> None:
     with pytest.raises(TypeError, match="async"):
         schema("X")(lambda ctx: None)  # type: ignore[arg-type, return-value]
     with pytest.raises(ValueError, match="bad schema signature"):
-        schema("X(a)")
+        schema("X(a)(b)(c)")
+    # one port list is the inputs, as in a schema declaration
+    only_ins = schema("X(a)")(hold_for_one)
+    assert (only_ins.ins, only_ins.outs) == (("a",), ())
     with pytest.raises(TypeError, match="no argument named 'n'"):
         @schema("Y[n]")
         async def y(ctx):
@@ -180,6 +187,29 @@ def test_schemas_load_from_a_file(tmp_path) -> None:
     bad.write_text("x = 1 / 0\n")
     with pytest.raises(RSError, match=r"ZeroDivisionError: division by zero \(line 1\)"):
         load_schemas(str(bad))
+
+
+def test_a_schema_files_folder_never_shadows_other_modules(tmp_path) -> None:
+    import sys
+
+    # modules beside the schema file named like the standard library and robotschemas
+    (tmp_path / "random.py").write_text("raise ImportError('the shadow random.py')\n")
+    (tmp_path / "robotschemas.py").write_text("raise ImportError('the shadow package')\n")
+    (tmp_path / "helper_of_mine.py").write_text("DELAY = 3\n")
+    f = tmp_path / "mine.py"
+    f.write_text("import random\nimport robotschemas.kernel\nimport helper_of_mine\n"
+                 "from robotschemas.kernel import schema\n"
+                 "@schema('Hold')\nasync def hold(ctx):\n"
+                 "    await ctx.sleep(helper_of_mine.DELAY + random.random() * 0)\n")
+    saved = sys.modules.pop("random")
+    try:  # not imported yet: `import random` searches the path, and must find the real one
+        r = run("schema Hold", term="Hold", schemas=str(f))
+        assert sys.modules["random"].__file__ != str(tmp_path / "random.py")
+    finally:
+        sys.modules["random"] = saved
+        sys.modules.pop("helper_of_mine", None)
+    assert (r.status, r.time) == ("ok", 3.0)
+    assert str(tmp_path) not in sys.path
 
 
 def test_environment_writes_inputs_and_reads_outputs() -> None:

@@ -65,6 +65,36 @@ def test_parse_input() -> None:
             parse_input(bad)
 
 
+@pytest.mark.parametrize(("text", "message"), [
+    ("s=1@inf", "bad input 's=1@inf': the time must be a finite number, not 'inf'"),
+    ("s=1@-inf", "bad input 's=1@-inf': the time must be a finite number, not '-inf'"),
+    ("s=1@1e400", "bad input 's=1@1e400': the time must be a finite number, not '1e400'"),
+    ("s=1@nan", "bad input 's=1@nan': the time must be a finite number, not 'nan'"),
+])
+def test_parse_input_refuses_times_that_are_not_finite(text: str, message: str) -> None:
+    with pytest.raises(RSError) as info:
+        parse_input(text)
+    assert str(info.value) == message
+
+
+@pytest.mark.parametrize(("options", "message"), [
+    ({"until": float("nan")}, "the stop time (until) must be a finite number, not nan"),
+    ({"until": float("inf")}, "the stop time (until) must be a finite number, not inf"),
+    ({"until": -1}, "the stop time (until) must be at least 0, not -1"),
+    ({"time_scale": 0.0}, "the time scale must be positive, not 0"),
+    ({"ran_mean": float("inf")}, "the mean delay of RAN must be a finite number, not inf"),
+    ({"inputs": [("a", 1, float("inf"))]},
+     "the time of input 'a' must be a finite number, not inf"),
+    ({"inputs": [("a", float("nan"), 1.0)]},
+     "input a=nan: the value must be a finite number"),
+])
+def test_run_refuses_numbers_that_are_not_finite(options: dict[str, object],
+                                                 message: str) -> None:
+    with pytest.raises(RSError) as info:
+        run("port a", term="IN[a]<v>", **options)  # type: ignore[arg-type]
+    assert str(info.value) == message
+
+
 def test_inputs_must_be_top_level_inputs() -> None:
     with pytest.raises(RSError, match="'b' is an output"):
         go("IN[a]<v> : OUT[b, v]", inputs=["b=1"])

@@ -193,6 +193,17 @@ def test_head_ports_must_agree_with_the_body() -> None:
     assert diagnostics("schema A(p)(q)\nX(p)(q) = A") == []
 
 
+def test_a_head_with_one_port_list_has_those_inputs_and_no_outputs() -> None:
+    src = "schema Locate[m](a) <si>\nschema Grasp[i]\nAcq(a) = Locate[1]<si> : Grasp[si]"
+    result = check_program(parse_program(src, "t.rs"))
+    assert result.ok
+    loc, acq = result.model.schemas["Locate"], result.model.schemas["Acq"]
+    assert (loc.ins, loc.outs, loc.result_names) == (("a",), (), ("si",))
+    assert (acq.ins, acq.outs, acq.ports_declared) == (("a",), (), True)
+    expect("schema B()(q)\nX(a) = IN[a]<v> : B",
+           ("the body of 'X' has output port 'q', which its head does not declare", "X"))
+
+
 def test_inferred_ports_of_definitions() -> None:
     src = "schema A(p)()\nschema B()(q)\nX = A ; B\nY = X\nZ(p)(q) = Y"
     assert diagnostics(src) == []
@@ -377,8 +388,15 @@ def test_diagnostics_come_sorted_by_position() -> None:
 
 
 def test_deeply_nested_programs_are_checked_or_reported() -> None:
-    src = "schema A\nX = " + " ; ".join(["A"] * 3000)
+    src = "schema A\nY = A\nX = " + " ; ".join(["A"] * 3000) + "\nZ = A ; A"
     result = check_program(parse_program(src, "t.rs"))
+    # located at the definition that nests too deeply, not at line 1
+    assert [(d.span.line, d.span.col, d.message) for d in result.diagnostics] == [
+        (3, 1, "the program is nested too deeply to check: 'X' nests 3,000 levels deep "
+               "(write it as several definitions)")]
+    deep_expr = "schema A\nX = DELAY[" + "+".join(["1"] * 4000) + "]\n"
+    result = check_program(parse_program(deep_expr, "t.rs"))
     assert [(d.span.line, d.message) for d in result.diagnostics] == [
-        (1, "the program is nested too deeply to check")]
+        (2, "the program is nested too deeply to check: 'X' nests 4,001 levels deep "
+            "(write it as several definitions)")]
     assert check_program(parse_program("schema A\nX = " + " ; ".join(["A"] * 50))).ok

@@ -133,9 +133,59 @@ def test_internal_errors_exit_3_without_traceback(here: Path, capsys: Capture,
 def test_deep_nesting_is_reported_not_crashed(here: Path, capsys: Capture) -> None:
     name = write(here / "deep.rs", "schema A\nX = " + " ; ".join(["A"] * 3000) + "\n")
     assert main(["check", name]) == 2
-    assert "the program is nested too deeply to check" in capsys.readouterr().err
+    assert capsys.readouterr().err.startswith(
+        "deep.rs:2:1: error: the program is nested too deeply to check: 'X' nests 3,000 "
+        "levels deep (write it as several definitions)\n    X = A ; A ; A")
     assert main(["fmt", name]) == 2
     assert capsys.readouterr().err == "rs: error: the input is nested too deeply to process\n"
+
+
+def test_carets_stand_under_the_fault_on_lines_with_tabs(here: Path,
+                                                         capsys: Capture) -> None:
+    name = write(here / "tab.rs", "schema A\n\tT = A ;\tFoo\n")
+    assert main(["check", name]) == 2
+    # the column counts characters (a tab is one); the excerpt shows tabs as 4 spaces
+    assert capsys.readouterr().err == (
+        "tab.rs:2:10: error: undefined schema or definition 'Foo'\n"
+        "        T = A ; Foo\n"
+        "                ^~~\n")
+
+
+def test_a_line_ending_with_an_operator_is_named(here: Path, capsys: Capture) -> None:
+    name = write(here / "semi.rs", "schema A\nT = A ;\nU = A\n")
+    assert main(["check", name]) == 2
+    assert capsys.readouterr().err == (
+        "semi.rs:3:3: error: unexpected '=': the previous line ends with the operator ';', "
+        "which continues its statement onto this line\n    U = A\n      ^\n")
+    name = write(here / "far.rs", "schema A\nT = A ##\n\n// a comment\nU = A\n")
+    assert main(["check", name]) == 2
+    assert capsys.readouterr().err.startswith(
+        "far.rs:5:3: error: unexpected '=': line 2 ends with the operator '##', which "
+        "continues its statement onto this line\n")
+    # inside brackets the lines are joined anyway: the ordinary message
+    name = write(here / "br.rs", "schema A\nT = (A ;\nU = A)\n")
+    assert main(["check", name]) == 2
+    assert capsys.readouterr().err.startswith("br.rs:3:3: error: unexpected '='; expected")
+
+
+def test_many_errors_print_the_first_hundred_and_a_count(here: Path,
+                                                           capsys: Capture) -> None:
+    name = write(here / "many.rs", "schema A\n" + "T = A\n" * 5000)
+    assert main(["check", name]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 3 * 100 + 1
+    assert err[0] == "many.rs:3:1: error: duplicate definition of 'T' (first defined at line 2)"
+    assert err[-4] == ("many.rs:102:1: error: duplicate definition of 'T' (first defined at "
+                       "line 2)")
+    assert err[-1] == ("rs: 4899 more errors not shown (the first 100 are above; rs check "
+                       "--json lists every one)")
+    assert main(["check", "--json", name]) == 2
+    assert len(json.loads(capsys.readouterr().out)["diagnostics"]) == 4999
+
+
+def test_one_definition_is_singular(here: Path, capsys: Capture) -> None:
+    assert main(["check", write(here / "one.rs", "T = NULL\n")]) == 0
+    assert capsys.readouterr().out == "one.rs: ok (1 definition)\n"
 
 
 # -------------------------------------------------------------------------- rs fmt
@@ -193,6 +243,22 @@ def test_defs_table(capsys: Capture) -> None:
     out = capsys.readouterr().out
     assert "42 definitions" in out
     assert "Joint7" in out
+
+
+def test_defs_lists_automata(here: Path, capsys: Capture) -> None:
+    name = write(here / "a.rs", "port a\nautomaton C[k](a) <r> { initial s0 ok s1\n"
+                 "s0 -> s1 : a?v, r := v\ns1 -> s1 : tick }\nT = C[1]<r> ; NULL\n")
+    assert main(["defs", "--json", name]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert rows == [
+        {"name": "C", "kind": "automaton", "params": ["k"], "ins": ["a"], "outs": [],
+         "results": ["r"], "operators": [], "line": 2, "states": 2, "transitions": 2},
+        {"name": "T", "kind": "defined", "params": [], "ins": ["a"], "outs": [],
+         "results": [], "operators": [";", "NULL"], "line": 5}]
+    assert main(["defs", name]) == 0
+    out = capsys.readouterr().out
+    assert "a.rs: 1 definition and 1 automaton" in out
+    assert "automaton: 2 states, 2 transitions" in out
 
 
 def test_defs_refuses_a_program_with_errors(here: Path, capsys: Capture) -> None:

@@ -57,9 +57,43 @@ def test_enum_names_become_constants() -> None:
     ("port a: {x, y, x}", (1, 9, "a value is listed twice in this domain")),
     ("port a: int", (1, 9, "unknown domain 'int'; write lo..hi, {v1, v2, ...} or bool")),
     ("port", (1, 5, "unexpected end of input; expected a name")),
+    ("port a: 0..99999999999999999999",
+     (1, 9, "this range has 100,000,000,000,000,000,000 values; a domain may have at most "
+            "1,000,000")),
+    ("port a: -5..999995", (1, 9, "this range has 1,000,001 values; a domain may have at "
+                                  "most 1,000,000")),
+    ("port a: 0.." + "9" * 4301, (1, 12, "this integer has 4,301 digits; at most 4,300 are "
+                                         "allowed")),
+    ("schema D <v: {1, " + "7" * 5000 + "}>",
+     (1, 18, "this integer has 5,000 digits; at most 4,300 are allowed")),
 ])
 def test_bad_port_declarations(src: str, expected: tuple[int, int, str]) -> None:
     assert syntax_error(src) == expected
+
+
+def test_the_largest_domain_and_integer_are_accepted() -> None:
+    prog = parse_program("port a: -5..999994\nT = DELAY[" + "9" * 4300 + "]")
+    m, _ = build_model(prog)
+    assert len(m.port_domains["a"]) == 1_000_000
+
+
+@pytest.mark.parametrize(("src", "expected"), [
+    ("T = DELAY[1e999]", (1, 11, "the number 1e999 is too large (a number must be below "
+                                 "about 1.8e308)")),
+    ("T = OUT[b, 2.5E+400] ; NULL", (1, 12, "the number 2.5E+400 is too large (a number "
+                                            "must be below about 1.8e308)")),
+    ("T = P[x = 1 + " + "1" * 4400 + "]", (1, 15, "this integer has 4,400 digits; at most "
+                                                  "4,300 are allowed")),
+    ("automaton C(a) { initial s ok t s -> t : a?" + "5" * 4301 + " }",
+     (1, 44, "this integer has 4,301 digits; at most 4,300 are allowed")),
+])
+def test_numbers_that_cannot_be_represented_are_located(
+        src: str, expected: tuple[int, int, str]) -> None:
+    assert syntax_error(src) == expected
+
+
+def test_tiny_floats_are_zero_not_errors() -> None:
+    assert parse_expr("1e-999") == A.Num(0.0)
 
 
 # ------------------------------------------------------------------ schema declarations
@@ -70,6 +104,10 @@ def test_bad_port_declarations(src: str, expected: tuple[int, int, str]) -> None
     ("schema Dial()() <v>", A.Head("Dial", None, (), (), (A.ResultSpec("v"),))),
     ("schema Locate[m] <si>", A.Head("Locate", ("m",), None, None, (A.ResultSpec("si"),))),
     ("schema Jpos[i]()(x)", A.Head("Jpos", ("i",), (), ("x",))),
+    # one port list is the inputs (no outputs written)
+    ("schema Locate[m](a) <si>", A.Head("Locate", ("m",), ("a",), None,
+                                        (A.ResultSpec("si"),))),
+    ("schema Sink(a, b)", A.Head("Sink", None, ("a", "b"), None)),
     ("schema S[] <>", A.Head("S", (), None, None, ())),
     ("schema D <v: 0..3, w: {a, b}>",
      A.Head("D", None, None, None, (A.ResultSpec("v", A.RangeDomain(0, 3)),
@@ -282,7 +320,8 @@ def test_named_argument_versus_comparison() -> None:
     ("X = ", (1, 5, "unexpected end of input; expected one of '(', '[', a name")),
     ("schema A\nX = A ;; B", (2, 8, "unexpected ';'; expected one of '(', '[', a name")),
     ("X = A $ B", (1, 7, "unexpected character '$'")),
-    ("X = A\x00", (1, 1, "the input contains a NUL character")),
+    ("X = A\x00", (1, 6, "the input contains a NUL character")),
+    ("schema A\nX = A ;\x00 A", (2, 8, "the input contains a NUL character")),
     ("schema 3", (1, 8, "unexpected '3'; expected a name")),
     ("X = (A, B", (1, 10, "unexpected end of input; expected one of ')', ','")),
     ("X = [A, B", (1, 10, "unexpected end of input; expected one of ']', ','")),

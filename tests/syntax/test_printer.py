@@ -90,6 +90,8 @@ def test_domains() -> None:
     ("port a,b:0..3,c", "port a, b: 0..3, c"),
     ("schema Dial()()<v: {a, b}>", "schema Dial()() <v: {a, b}>"),
     ("schema GT", "schema GT"),
+    ("schema Locate[m](a)<si>", "schema Locate[m](a) <si>"),  # the input list alone
+    ("X(p) = A", "X(p) = A"),
     ("X[a](p)()<v> =A<v>", "X[a](p)()<v> = A<v>"),
     ("S1<x> ≡ Sel<x>", "S1<x> == Sel<x>"),
     ("automaton R(a)(b) { initial s0 ok s1 s0 -> s1 when 1 > 0 : a?v, b!v + 1 }",

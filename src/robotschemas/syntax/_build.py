@@ -23,7 +23,7 @@ from lark import Token
 from ..errors import RSSyntaxError, Span
 from . import ast as A
 
-__all__ = ["Builder", "tok_span", "unquote"]
+__all__ = ["MAX_DIGITS", "MAX_DOMAIN", "Builder", "read_float", "read_int", "tok_span", "unquote"]
 
 Pos = tuple[int, int]
 
@@ -46,6 +46,30 @@ def tok_span(file: str, tok: Token) -> Span:
     end_line = tok.end_line or line
     end_col = tok.end_column or col + len(str(tok))
     return Span(file, line, col, end_line, end_col)
+
+
+#: the longest integer literal (digits): what Python converts to and from text
+MAX_DIGITS = 4300
+#: the most values a range domain ``lo..hi`` may have (the analyser enumerates them)
+MAX_DOMAIN = 1_000_000
+
+
+def read_int(tok: Any, file: str) -> int:
+    """The value of an integer literal token; a located error past :data:`MAX_DIGITS`."""
+    text = str(tok)
+    if len(text) > MAX_DIGITS:
+        raise RSSyntaxError(f"this integer has {len(text):,} digits; at most "
+                            f"{MAX_DIGITS:,} are allowed", tok_span(file, tok))
+    return int(text)
+
+
+def read_float(tok: Any, file: str) -> float:
+    """The value of a float literal token; a located error if it is infinite."""
+    value = float(str(tok))
+    if value in (float("inf"), float("-inf")):
+        raise RSSyntaxError(f"the number {tok} is too large (a number must be below "
+                            "about 1.8e308)", tok_span(file, tok))
+    return value
 
 
 def unquote(s: str) -> str:
@@ -142,13 +166,16 @@ class Builder:
         return A.PortSpec(str(children[0]), dom, span=self._span(children))
 
     def signed_int(self, children: list[Any]) -> _Part:
-        value = int(children[-1])
+        value = read_int(children[-1], self.file)
         return self._part("int", -value if len(children) > 1 else value, children)
 
     def range_domain(self, children: list[Any]) -> A.RangeDomain:
         lo, hi = children[0].value, children[2].value
         if hi < lo:
             raise RSSyntaxError(f"empty range {lo}..{hi}", self._span(children))
+        if hi - lo + 1 > MAX_DOMAIN:
+            raise RSSyntaxError(f"this range has {hi - lo + 1:,} values; a domain may have "
+                                f"at most {MAX_DOMAIN:,}", self._span(children))
         return A.RangeDomain(lo, hi, span=self._span(children))
 
     def enum_item(self, children: list[Any]) -> _Part:
@@ -273,7 +300,8 @@ class Builder:
         tok = children[-1]
         if tok.type == "STRING":
             return A.Str(unquote(str(tok)), span=span)
-        value: int | float = float(tok) if tok.type == "FLOAT" else int(tok)
+        value: int | float = read_float(tok, self.file) if tok.type == "FLOAT" else \
+            read_int(tok, self.file)
         return A.Num(-value if len(children) > 1 else value, span=span)
 
     def write(self, children: list[Any]) -> A.WriteAction:
@@ -381,11 +409,11 @@ class Builder:
 
     def int_(self, children: list[Any]) -> A.Num:
         tok = children[0]
-        return A.Num(int(tok), span=Span(self.file, tok.line, tok.column, tok.end_line,
-                                         tok.end_column))
+        return A.Num(read_int(tok, self.file), span=Span(self.file, tok.line, tok.column,
+                                                         tok.end_line, tok.end_column))
 
     def float_(self, children: list[Any]) -> A.Num:
-        return A.Num(float(children[0]), span=self._span(children))
+        return A.Num(read_float(children[0], self.file), span=self._span(children))
 
     def string(self, children: list[Any]) -> A.Str:
         return A.Str(unquote(str(children[0])), span=self._span(children))

@@ -31,7 +31,7 @@ from .guards import check_guarded
 from .interface import concurrent_parts, is_concurrent, term_interface
 from .model import Model, SchemaInfo, build_model
 
-__all__ = ["CheckResult", "bound_names", "check_program"]
+__all__ = ["CheckResult", "bound_names", "check_program", "nesting_depth"]
 
 
 @dataclass
@@ -58,7 +58,7 @@ def bound_names(t: A.Term, model: Model | None = None) -> set[str]:
 
 
 def check_program(program: A.Program) -> CheckResult:
-    """Every static check of SPEC section 2 and issue 2, in file order.
+    """Every static check of ``docs/language.md`` section 9, in file order.
 
     Never raises for a parsed program: a program nested so deeply that the checks would
     exhaust Python's stack gets one diagnostic saying so.
@@ -66,11 +66,67 @@ def check_program(program: A.Program) -> CheckResult:
     try:
         return _check(program)
     except RecursionError:
-        where = program.statements[0].span if program.statements else None
-        diag = Diagnostic("error", "the program is nested too deeply to check")
-        if where is not None:
-            diag = Diagnostic("error", diag.message, where)
-        return CheckResult(Model(program), [diag])
+        return CheckResult(Model(program), [_too_deep(program)])
+
+
+def _too_deep(program: A.Program) -> Diagnostic:
+    """The error for a program nested too deeply to check, at its deepest statement."""
+    message = "the program is nested too deeply to check"
+    if not program.statements:
+        return Diagnostic("error", message)
+    depth, stmt = max(((nesting_depth(s), s) for s in program.statements),
+                      key=lambda pair: pair[0])
+    if isinstance(stmt, A.PortDecl):
+        return Diagnostic("error", message, stmt.span)
+    return Diagnostic("error", f"{message}: '{stmt.head.name}' nests {depth:,} levels "
+                      "deep (write it as several definitions)", stmt.head.span)
+
+
+def nesting_depth(node: object) -> int:
+    """How deeply terms and expressions nest in ``node`` (a statement, term or
+    expression; ``A`` is 1, ``A ; B`` is 2), counted without recursion.
+
+    >>> from .parser import parse_term
+    >>> nesting_depth(parse_term("A")), nesting_depth(parse_term("A ; (B, C # D[1 + 2])"))
+    (1, 6)
+    """
+    deepest = 0
+    stack = [(node, 1)]
+    while stack:
+        n, depth = stack.pop()
+        inner: list[object]
+        if isinstance(n, A.Definition | A.AutomatonDecl | A.AutoTransition | A.AutoInitial
+                      | A.WriteAction | A.SetAction):
+            depth -= 1  # containers: only terms and expressions count as levels
+        deepest = max(deepest, depth)
+        if isinstance(n, A.Definition):
+            inner = [n.body]
+        elif isinstance(n, A.AutomatonDecl):
+            inner = list(n.items)
+        elif isinstance(n, A.AutoTransition):
+            inner = [n.guard, *n.target.args, *n.actions]
+        elif isinstance(n, A.AutoInitial):
+            inner = list(n.state.args)
+        elif isinstance(n, A.WriteAction | A.SetAction):
+            inner = [n.value]
+        elif isinstance(n, A.Compose):
+            inner = [n.left, n.right]
+        elif isinstance(n, A.Network | A.Assemblage):
+            inner = list(n.components)
+        elif isinstance(n, A.Instance):
+            inner = [a.value for a in n.args]
+        elif isinstance(n, A.Primitive):
+            inner = list(n.args)
+        elif isinstance(n, A.BinOp):
+            inner = [n.left, n.right]
+        elif isinstance(n, A.Unary):
+            inner = [n.operand]
+        elif isinstance(n, A.Call):
+            inner = list(n.args)
+        else:
+            continue
+        stack.extend((c, depth + 1) for c in inner if c is not None)
+    return deepest
 
 
 def _check(program: A.Program) -> CheckResult:
@@ -106,6 +162,14 @@ class _Checker:
         self.model = model
         self.diags = diags
         self.constants = set(CONSTANTS) | set(model.enum_constants)
+        self._hints: dict[str, str] = {}  # undefined name -> its "did you mean" (once)
+
+    def hint(self, name: str) -> str:
+        """``; did you mean 'X'?`` for an undefined ``name`` (computed once per name)."""
+        if name not in self._hints:
+            close = difflib.get_close_matches(name, list(self.model.schemas), n=1)
+            self._hints[name] = f"; did you mean '{close[0]}'?" if close else ""
+        return self._hints[name]
 
     def error(self, message: str, node: object) -> None:
         span = getattr(node, "span", None)
@@ -175,9 +239,7 @@ class _Checker:
     def instance(self, t: A.Instance, env: set[str]) -> None:
         info = self.model.schemas.get(t.name)
         if info is None:
-            close = difflib.get_close_matches(t.name, list(self.model.schemas), n=1)
-            hint = f"; did you mean '{close[0]}'?" if close else ""
-            self.error(f"undefined schema or definition '{t.name}'{hint}", t)
+            self.error(f"undefined schema or definition '{t.name}'{self.hint(t.name)}", t)
             self.exprs([a.value for a in t.args], env)
             return
         params = info.params

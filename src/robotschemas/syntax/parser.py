@@ -1,9 +1,9 @@
 """Parse RS text into the AST of :mod:`robotschemas.syntax.ast`.
 
 The grammar is ``grammar.lark`` (LALR(1), one file).  A post-lexer decides which line
-ends end a statement (SPEC section 2): a line end is ignored inside brackets, after a
-binary operator or a comma, and before a line that starts with a process operator or
-with ``connect`` / ``expose``.  Every failure is an :class:`RSSyntaxError` with a span;
+ends end a statement (``docs/language.md`` section 2): a line end is ignored inside
+brackets, after a binary operator or a comma, and before a line that starts with a
+process operator or with ``connect`` / ``expose``.  Every failure is an :class:`RSSyntaxError` with a span;
 lark's own exception types never escape.
 
 Examples
@@ -165,6 +165,13 @@ def _convert_error(err: UnexpectedInput, file: str, text: str) -> RSSyntaxError:
         span = tok_span(file, tok)
         if tok.type == "_NL":
             span = Span(file, span.line, span.col, span.line, span.col + 1)
+        joined = _joined_by_operator(text, tok)
+        if joined is not None:
+            op, line = joined
+            where = "the previous line" if line == span.line - 1 else f"line {line}"
+            return RSSyntaxError(
+                f"unexpected {_describe(tok)}: {where} ends with the operator '{op}', "
+                "which continues its statement onto this line", span)
         return RSSyntaxError(f"unexpected {_describe(tok)}" + _friendly(err.expected), span)
     if isinstance(err, UnexpectedCharacters):
         line, col = err.line, err.column
@@ -177,6 +184,39 @@ def _convert_error(err: UnexpectedInput, file: str, text: str) -> RSSyntaxError:
         span = Span(file, len(lines), len(lines[-1]) + 1, len(lines), len(lines[-1]) + 2)
         return RSSyntaxError("unexpected end of input" + _friendly(set(err.expected)), span)
     return RSSyntaxError(str(err), Span(file, 1, 1, 1, 2))
+
+
+def _joined_by_operator(text: str, bad: Token) -> tuple[str, int] | None:
+    """The operator that ends the line before ``bad``'s line (and that line's number),
+    when that operator (outside brackets) joined the lines into one statement.
+
+    ``T = A ;`` followed by ``U = A`` reads as ``T = A ; U = A`` and fails at the second
+    ``=``: the mistake is on the line before.
+    """
+    if bad.type in ("_NL", "$END") or not bad.line:
+        return None
+    before: list[Token] = []
+    depth = 0
+    try:
+        for tok in _fast().tokens(text, lambda _: None):
+            if tok.type == "$END" or (tok.start_pos or 0) >= (bad.start_pos or 0):
+                break
+            if tok.type == "_NL":
+                continue
+            if tok.type in _BRACKET_OPEN:
+                depth += 1
+            elif tok.type in _BRACKET_CLOSE:
+                depth = max(0, depth - 1)
+            before.append(tok)
+    except Unparsed:
+        return None
+    on_line = [t for t in before if t.line == bad.line]
+    first = on_line[0] if on_line else bad
+    earlier = [t for t in before if t.line is not None and t.line < bad.line]
+    if depth or not earlier or first.type in _CONTINUE_BEFORE:
+        return None
+    last = earlier[-1]
+    return (str(last), last.line or 0) if last.type in _CONTINUE_AFTER else None
 
 
 _LOCK = threading.Lock()
@@ -231,11 +271,16 @@ def _run(text: str, file: str, start: str) -> tuple[Any, list[A.Comment], frozen
 
 
 def _check_text(text: object, file: str) -> str:
+    """``text`` without a leading byte-order mark; a located error for a NUL."""
     if not isinstance(text, str):
         raise TypeError(f"text must be a str, not {type(text).__name__}")
-    if "\x00" in text:
-        line = text[: text.index("\x00")].count("\n") + 1
-        raise RSSyntaxError("the input contains a NUL character", Span(file, line, 1, line, 2))
+    text = text.removeprefix("\ufeff")
+    at = text.find("\x00")
+    if at >= 0:
+        line = text.count("\n", 0, at) + 1
+        col = at - (text.rfind("\n", 0, at) + 1) + 1
+        raise RSSyntaxError("the input contains a NUL character",
+                            Span(file, line, col, line, col + 1))
     return text
 
 
