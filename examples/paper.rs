@@ -1,5 +1,5 @@
 // Every numbered equation of Lyons, "Fundamentals of RS, Part II" from (5) to (37)
-// that defines or relates processes, in the notation of SPEC section 2.
+// that defines or relates processes, in the notation of docs/language.md.
 //
 // Names are suffixed with the equation number where the paper reuses a name
 // (T, Plan, Sleeper, ...).  An equation that relates two processes, "X = Y", is

@@ -1,4 +1,5 @@
-"""The expression evaluator of SPEC section 2 (parameters such as ``P[i = 2*x + x^2]``).
+"""The expression evaluator (parameters such as ``P[i = 2*x + x^2]``; docs/language.md
+section 8).
 
 Values are ``int``, ``float``, ``str`` and ``bool``.  The evaluator is the project's own
 tree walk: Python's ``eval`` is never used.  Every failure is an

@@ -259,7 +259,7 @@ def test_generated_terms_agree(text: str, timed: bool) -> None:
 
 
 def _key(t: A.Term) -> object:
-    """What Definition 7 compares (SPEC 4, design 5): instances and primitives without
+    """What Definition 7 compares (semantics.md 6, design 5): instances and primitives without
     their result names and labels; compound terms as they are."""
     if isinstance(t, A.Primitive):
         return ("primitive", t.name, t.args)

@@ -2,7 +2,7 @@
 
 Expected values are worked out by hand from the paper's definitions (seed section 1.1:
 Definition 2's reduced input tuple and free outputs, R and W, Definition 3's
-admissible sequences and behaviours) and from SPEC section 3 for the network rules
+admissible sequences and behaviours) and from docs/semantics.md section 4 for the network rules
 (fan-out copies to every empty target in one step, fan-in lets any full producer
 transfer, unconnected same-named ports merge).
 """

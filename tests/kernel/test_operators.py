@@ -1,4 +1,4 @@
-"""Every operator and primitive of SPEC section 4 in virtual time: when things start and
+"""Every operator and primitive of docs/semantics.md in virtual time: when things start and
 end, with which status and bindings, and what a kill does."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Hand-worked LTSs of the operators (SPEC sections 3-4, docs/design.md 3-4).
+"""Hand-worked LTSs of the operators (docs/semantics.md 3-4, docs/design.md 3-4).
 
 Conventions used in the derivations (see test_primitives.py for the primitives):
 
@@ -460,7 +460,7 @@ def test_assemblage_hides_transfers(timed: bool) -> None:
 ])
 def test_assemblage_of_a_network_is_the_assemblage(flat: str, nested: str,
                                                    timed: bool) -> None:
-    # SPEC 3: [(A, B)] equals [A, B] - [ ] is a pure hiding operation
+    # semantics.md 4: [(A, B)] equals [A, B] - [ ] is a pure hiding operation
     assert strongly_equal(explore(flat, timed).lts, explore(nested, timed).lts)
 
 
@@ -624,7 +624,7 @@ automaton Dial <v> {
 def test_killed_process_keeps_its_bindings(op: str, timed: bool) -> None:
     # (30): Dial sets v and runs on; IN's end kills it; OUT[b, v] still gets v = 1.
     # If IN ends before Dial set v, v is unbound when OUT is created: OUT aborts and
-    # the error is reported (SPEC 4, design 4).
+    # the error is reported (semantics.md 2, design 4).
     r = explore(f"(IN[a]<t> {op} Dial<v>) : OUT[b, v]", timed, DIAL)
     g = r.lts
     assert trace_possible(g, ["a?0", "b!1"], timed=timed)

@@ -1,6 +1,6 @@
-"""Hand-worked LTSs of the primitives (SPEC section 4) and of leaf schemas.
+"""Hand-worked LTSs of the primitives (docs/semantics.md section 2) and of leaf schemas.
 
-Every expected LTS below is derived by hand from SPEC sections 3-5 and docs/design.md
+Every expected LTS below is derived by hand from docs/semantics.md and docs/design.md
 (sections 3, 4, 6), not copied from the implementation:
 
 * an LTS state is (configuration, slot contents); labels ``p?v`` (environment writes an
@@ -261,7 +261,7 @@ def test_automaton_tick_transitions_are_lazy_steps_untimed() -> None:
 
 
 def test_unbound_name_is_a_static_error() -> None:
-    # SPEC 4: using an unbound name is a static error where it can be seen statically
+    # semantics.md 5: using an unbound name is a static error where it can be seen statically
     with pytest.raises(RSStaticError):
         explore("OUT[b, v]", False)
     with pytest.raises(RSStaticError):

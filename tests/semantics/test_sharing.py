@@ -1,7 +1,7 @@
 """Definition 7: identical subterms in different components of one concurrent
 composition (nested concurrent compositions flattened) denote ONE SI.
 
-What the tests expect comes from SPEC section 4 ("Definition 7") and docs/design.md
+What the tests expect comes from docs/semantics.md section 6 ("Definition 7") and docs/design.md
 section 5: instances and primitives are compared without their result names (so
 ``Select[..]<x>`` and ``Select[..]<y>`` are one SI), restrictions made with ``==`` are
 never identified, parameters are compared by value (the key is the term plus the values
@@ -280,7 +280,7 @@ def test_shared_by_the_values_of_its_free_names(timed: bool) -> None:
 
 @BOTH
 def test_different_names_are_different_terms(timed: bool) -> None:
-    # SPEC 4 compares syntactically identical subterms: OUT[c, x] and OUT[c, y] differ
+    # semantics.md 6 compares syntactically identical subterms: OUT[c, x] and OUT[c, y] differ
     possible = traces("(IN[a]<x> : OUT[c, x], IN[b]<y> : OUT[c, y])", timed)
     assert possible("a?0", "b?0", "c!0", "c!0")
 

@@ -1,4 +1,4 @@
-"""Discrete time (SPEC section 4 "Time", docs/design.md section 6).
+"""Discrete time (docs/semantics.md section 7, docs/design.md section 6).
 
 * ``tick`` advances every clock by one; it is possible only when no urgent internal step
   is enabled (maximal progress); environment moves are never urgent;

@@ -131,7 +131,7 @@ def test_the_evaluator_never_uses_python_eval() -> None:
 # ------------------------------------------------------------------------ laws
 
 def reference(e: A.Expr, env: dict[str, int]) -> int | float | None:
-    """Python's own arithmetic, as the SPEC's rules describe it (None: must fail)."""
+    """Python's own arithmetic, as docs/language.md section 8 describes it (None: must fail)."""
     if isinstance(e, A.Num):
         return e.value
     if isinstance(e, A.Var):

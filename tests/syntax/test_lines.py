@@ -1,4 +1,4 @@
-"""Comments, line ends and statements that span lines (SPEC section 2)."""
+"""Comments, line ends and statements that span lines (docs/language.md section 2)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The parser, construct by construct (SPEC section 2)."""
+"""The parser, construct by construct (docs/language.md)."""
 
 from __future__ import annotations
 

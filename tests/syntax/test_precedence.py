@@ -1,4 +1,4 @@
-"""Operator precedence and associativity match the SPEC table (section 2).
+"""Operator precedence and associativity match the table of docs/language.md section 6.
 
 | level | operator | associativity |
 |---|---|---|
@@ -137,7 +137,7 @@ def test_defining_equations_28_32_34() -> None:
 # ------------------------------------------------------------------ generated chains
 
 def climb(leaves: list[str], ops: list[str]) -> str:
-    """Precedence climbing straight from the SPEC table (independent of the grammar)."""
+    """Precedence climbing from the table of docs/language.md (not from the grammar)."""
     pos = 0
 
     def parse(min_level: int) -> str:

@@ -3,7 +3,7 @@
 * :func:`from_automaton` expands an ``automaton`` block (states with parameters, reads
   binding variables over the port domains, guards, writes, results) into an explicit
   :class:`PortAutomaton` for given parameter values and port names.
-* :func:`primitive` gives the automaton of a primitive process of SPEC section 4.
+* :func:`primitive` gives the automaton of a primitive process (docs/semantics.md section 2).
 * :func:`abstract` gives the automaton of a basic schema declared without an automaton
   (any behaviour over its ports; docs/design.md).
 * :func:`automaton` builds one from Python data, for users who prefer Python to RS.

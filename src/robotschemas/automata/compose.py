@@ -2,12 +2,12 @@
 
 * :func:`network` — the network automaton of Definition 4: the product of the
   components' states and the slots of their connected ports, with the connection map of
-  SPEC section 3 (by name by default; fan-out copies to every target in one step, fan-in
-  lets any full producer transfer; unconnected same-named ports merge).
+  docs/semantics.md section 4 (by name by default; fan-out copies to every target in one
+  step, fan-in lets any full producer transfer; unconnected same-named ports merge).
 * :func:`hide` — assemblage hiding and renaming (``[ ]_e``).
 * :func:`sequential` — ``;||``: behaves like P until P ends, then like Q started from an
   initial state (each end state of P is identified with an initial state of Q: starting
-  takes no step; the SPEC's reading of the third case of delta^T).
+  takes no step; our reading of the third case of delta^T, docs/design.md section 7).
 * :func:`precondition` — ``:||`` with a parameterization function (Definitions 5-6):
   an ok end of P selects the Q instance (and its initial state) from P's bindings; an
   abort end of P is an abort end of the whole.

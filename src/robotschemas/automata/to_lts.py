@@ -1,4 +1,5 @@
-"""The LTS of a port automaton: its reachable full states and their moves (SPEC §5).
+"""The LTS of a port automaton: its reachable full states and their moves
+(docs/semantics.md section 1).
 
 The same conventions as the on-the-fly explorer (``semantics.explore``): delta's steps
 carry their own labels, the environment's R and W moves are ``p?v`` and ``q!v``, ``tick``

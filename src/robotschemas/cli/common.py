@@ -27,7 +27,7 @@ from .files import read_text
 
 __all__ = ["MAX_COUNT", "MAX_SHOWN", "CommandError", "Loaded", "add_importer_options",
            "at_least_one", "emit_json", "finite", "importer_options", "load", "non_negative",
-           "positive", "print_diagnostics", "print_table", "read_text",
+           "plural", "positive", "print_diagnostics", "print_table", "read_text",
            "report_target_errors", "resolve", "whole"]
 
 #: at most this many diagnostics are printed; a count of the rest follows
@@ -143,6 +143,16 @@ def report_target_errors(diags: Sequence[Diagnostic], loaded: Loaded,
     stop with code 2."""
     print_diagnostics(diags, loaded.source, expr=expr)
     raise CommandError("", 2)
+
+
+def plural(n: int, word: str) -> str:
+    """``1 definition``, ``2 definitions``, ``0 automata`` (numbers with separators).
+
+    >>> plural(1, "definition"), plural(42, "definition"), plural(2, "automaton")
+    ('1 definition', '42 definitions', '2 automata')
+    """
+    many = "automata" if word == "automaton" else word + "s"
+    return f"{n:,} {word if n == 1 else many}"
 
 
 def emit_json(obj: Any) -> None:

@@ -16,6 +16,7 @@ from .common import (
     emit_json,
     importer_options,
     load,
+    plural,
     resolve,
 )
 from .files import Outputs
@@ -174,7 +175,8 @@ def cmd_lts(args: argparse.Namespace) -> int:
         return 0
     rate = lts.num_states / exp.seconds if exp.seconds > 0 else 0.0
     sys.stdout.write(
-        f"{args.name or 'term'}: {lts.num_states} states, {lts.num_transitions} transitions"
+        f"{args.name or 'term'}: {plural(lts.num_states, 'state')}, "
+        f"{plural(lts.num_transitions, 'transition')}"
         f" ({'complete' if exp.complete else 'INCOMPLETE'}; {exp.seconds:.2f} s, "
         f"{rate:,.0f} states/s)\n"
         f"  ended ok: {summary['ok_states']}, ended abort: {summary['abort_states']}, "
@@ -211,12 +213,13 @@ def cmd_analyze(args: argparse.Namespace) -> int:
         emit_json(result.to_json())
         return 0
     out = [
-        f"{args.name or 'term'}: {result.states} states, {result.transitions} transitions"
+        f"{args.name or 'term'}: {plural(result.states, 'state')}, "
+        f"{plural(result.transitions, 'transition')}"
         f" ({'complete' if result.complete else 'INCOMPLETE: ' + str(result.reason)})",
         f"  can succeed:    {_yes_no(result.can_succeed)}",
         f"  can abort:      {_yes_no(result.can_abort)}",
         f"  can get stuck:  {_yes_no(result.can_get_stuck)}"
-        + (f"  ({len(result.stuck)} stuck states)" if result.stuck else ""),
+        + (f"  ({plural(len(result.stuck), 'stuck state')})" if result.stuck else ""),
         f"  must terminate: {_yes_no(result.must_terminate)}",
     ]
     if result.stuck_trace is not None:

@@ -18,22 +18,13 @@ from .common import (
     add_importer_options,
     emit_json,
     importer_options,
+    plural,
     print_diagnostics,
     print_table,
     read_text,
 )
 
-__all__ = ["definition_summary", "plural", "register"]
-
-
-def plural(n: int, word: str) -> str:
-    """``1 definition``, ``2 definitions``, ``0 automata`` (numbers with separators).
-
-    >>> plural(1, "definition"), plural(42, "definition"), plural(2, "automaton")
-    ('1 definition', '42 definitions', '2 automata')
-    """
-    many = "automata" if word == "automaton" else word + "s"
-    return f"{n:,} {word if n == 1 else many}"
+__all__ = ["definition_summary", "register"]
 
 
 def register(sub: Any) -> None:

@@ -1,6 +1,6 @@
 """Is a recorded run a behaviour of the program's semantics?  (``rs conform``)
 
-A kernel trace maps to the labels of SPEC section 5: the environment's writes of
+A kernel trace maps to the LTS labels of docs/semantics.md: the environment's writes of
 top-level inputs are ``p?v``, its reads of top-level outputs ``q!v``, visible transfers
 on network connections ``c.v`` (named as the analyser names them), and one ``tick`` for
 every time-unit boundary that passes before an event (or before the run's end); every

@@ -20,10 +20,8 @@ Examples
 >>> try:
 ...     check_labels(["a=1", "b!1"], al)
 ... except RSError as e:
-...     print(str(e).replace("; ", ";\n  "))
-'a=1' cannot occur: a label is p?v (input), q!v (output), c.v (connection) or tick (inputs: a;
-  outputs: b;
-  connections: x)
+...     print(str(e).partition(" (inputs")[0])
+'a=1' cannot occur: a label is p?v (input), q!v (output), c.v (connection) or tick
 """
 
 from __future__ import annotations

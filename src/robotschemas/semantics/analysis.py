@@ -142,7 +142,7 @@ def _has_cycle(lts: LTS) -> bool:
 
 
 def parse_trace(text: str) -> list[str]:
-    """``"a?1, b!0"`` -> ``["a?1", "b!0"]`` (labels as SPEC section 5 writes them)."""
+    """``"a?1, b!0"`` -> ``["a?1", "b!0"]`` (labels as docs/semantics.md writes them)."""
     items = [t.strip() for t in text.replace(";", ",").split(",")]
     labels = [t.replace(" ", "") for t in items if t]
     for t in labels:

@@ -1,4 +1,4 @@
-"""Explore a term's LTS on the fly (SPEC section 5), within explicit bounds.
+"""Explore a term's LTS on the fly (docs/semantics.md), within explicit bounds.
 
 A state of the LTS is ``(process state, external slots)``.  Its transitions are the
 process's steps (``tau``, visible transfers ``c.v``), the environment's moves (``p?v``

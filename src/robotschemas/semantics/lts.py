@@ -2,7 +2,7 @@
 
 An :class:`LTS` is small immutable data over integer arrays: states are ``0..n-1``,
 transitions are three parallel arrays ``src``, ``lab``, ``dst`` and labels are interned
-strings (SPEC section 5: ``p?v``, ``q!v``, ``c.v``, ``tau``, ``tick``).  Every state has
+strings (``p?v``, ``q!v``, ``c.v``, ``tau``, ``tick``: docs/semantics.md).  Every state has
 a status: running, ok or abort.  Algorithms live elsewhere as free functions.
 
 Examples

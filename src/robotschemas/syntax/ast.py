@@ -80,7 +80,7 @@ __all__ = [
     "subterms",
 ]
 
-#: The binary process operators, by SPEC section 2 (loosest first).
+#: The binary process operators, loosest first (docs/language.md section 6).
 OPERATORS = ("#", "##", ";", ":", "::", ":;")
 
 #: Reserved primitive names and the number of bracket arguments each takes
@@ -203,7 +203,7 @@ class Instance:
 
 @dataclass(frozen=True)
 class Primitive:
-    """A primitive process of SPEC section 4 (``NULL``, ``IN[p]<v>``, ``DELAY[t]``...)."""
+    """A primitive process (``NULL``, ``IN[p]<v>``, ``DELAY[t]``...; docs/semantics.md)."""
 
     name: str
     args: tuple[Expr, ...] = ()
@@ -385,7 +385,7 @@ class SchemaDecl:
 @dataclass(frozen=True)
 class Definition:
     """``Head = term`` (a defined schema) or ``Head == term`` (a restriction: a new
-    schema identity, SPEC section 2 and the paper's (17))."""
+    schema identity, the paper's (17))."""
 
     head: Head
     body: Term

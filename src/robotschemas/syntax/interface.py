@@ -1,4 +1,5 @@
-"""Ports of terms and the wiring of concurrent compositions (SPEC section 3).
+"""Ports of terms and the wiring of concurrent compositions (docs/semantics.md
+section 4).
 
 * Sequential-style compositions (``;``, ``:``, ``::``, ``:;``) share ports by name: the
   interface is the union.

@@ -63,7 +63,7 @@ class Model:
     enum_constants: dict[str, str] = field(default_factory=dict)
 
     def domain(self, port: str) -> tuple[Value, ...]:
-        """The value domain of a port (SPEC: ``{0, 1}`` when no declaration names it)."""
+        """The value domain of a port (``{0, 1}`` when no declaration names it)."""
         return self.port_domains.get(port, DEFAULT_DOMAIN)
 
     def result_domain(self, spec: A.ResultSpec) -> tuple[Value, ...]:

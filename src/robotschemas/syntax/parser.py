@@ -3,8 +3,8 @@
 The grammar is ``grammar.lark`` (LALR(1), one file).  A post-lexer decides which line
 ends end a statement (``docs/language.md`` section 2): a line end is ignored inside
 brackets, after a binary operator or a comma, and before a line that starts with a
-process operator or with ``connect`` / ``expose``.  Every failure is an :class:`RSSyntaxError` with a span;
-lark's own exception types never escape.
+process operator or with ``connect`` / ``expose``.  Every failure is an
+:class:`RSSyntaxError` with a span; lark's own exception types never escape.
 
 Examples
 --------

@@ -37,7 +37,7 @@ RESERVED_WORDS = frozenset(
 )
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
-# term precedence: larger binds tighter (SPEC section 2)
+# term precedence: larger binds tighter (docs/language.md section 6)
 _TERM_LEVEL = {"#": 2, "##": 3, ";": 4, ":": 5, "::": 5, ":;": 5}
 _LEFT_ASSOC = {"#"}
 _PRIMARY = 6

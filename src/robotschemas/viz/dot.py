@@ -1,7 +1,8 @@
 """DOT text for LTSs, written directly; the ``dot`` program is called only to render.
 
-Ended states are drawn as double circles (green for ok, red for abort) and, as SPEC
-section 5 asks of edge-only formats, carry a self-loop labelled ``ok`` or ``abort``.
+Ended states are drawn as double circles (green for ok, red for abort) and, as every
+edge-only format does here (docs/semantics.md section 1), carry a self-loop labelled
+``ok`` or ``abort``.
 
 Examples
 --------

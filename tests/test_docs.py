@@ -1,0 +1,92 @@
+"""The docs stand on their own and stay true to the code: every link between them
+resolves (files and section anchors), none points outside the repository, and the
+commands shown in ``docs/semantics.md`` print what the page says."""
+
+from __future__ import annotations
+
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from robotschemas.cli.main import main
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = sorted([ROOT / "README.md", *(ROOT / "docs").glob("*.md")])
+#: the lead engineer's files, still citing the specification kept outside the repository
+#: (issue 10); when they stop, these xfails turn into failures and go
+OUTSIDE_FOR_NOW = {"design.md", "kernel.md"}
+
+
+def anchors(text: str) -> set[str]:
+    """GitHub's anchors for the headings of a markdown text."""
+    out = set()
+    for heading in re.findall(r"^#+ (.*)$", text, flags=re.M):
+        slug = re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+        out.add(slug)
+    return out
+
+
+def links(text: str) -> list[str]:
+    """The targets of the markdown links of ``text``, outside code."""
+    prose = re.sub(r"```.*?```", "", text, flags=re.S)
+    prose = re.sub(r"`[^`\n]*`", "", prose)
+    return re.findall(r"\]\(([^)\s]+)\)", prose)
+
+
+@pytest.mark.parametrize("doc", DOCS, ids=lambda p: p.name)
+def test_every_link_resolves(doc: Path) -> None:
+    text = doc.read_text(encoding="utf-8")
+    for link in links(text):
+        if re.match(r"[a-z]+:", link):
+            continue  # a web address
+        path, _, anchor = link.partition("#")
+        target = (doc.parent / path).resolve() if path else doc
+        assert target.exists(), f"{doc.name}: {link} points to a missing file"
+        assert str(target).startswith(str(ROOT)), f"{doc.name}: {link} leaves the repository"
+        if anchor and target.suffix == ".md":
+            assert anchor in anchors(target.read_text(encoding="utf-8")), \
+                f"{doc.name}: {link} names no section of {target.name}"
+
+
+@pytest.mark.parametrize("doc", [
+    pytest.param(d, marks=pytest.mark.xfail(reason="the lead's file (issue 10)"))
+    if d.name in OUTSIDE_FOR_NOW else d for d in DOCS], ids=lambda p: p.name)
+def test_no_doc_refers_outside_the_repository(doc: Path) -> None:
+    text = doc.read_text(encoding="utf-8")
+    for needle in ("../shared", "SPEC.md", "SPEC section", "SPEC's", "/work/"):
+        assert needle not in text, f"{doc.name} mentions {needle!r}"
+
+
+def test_the_semantics_page_covers_every_operator_and_primitive() -> None:
+    from robotschemas.syntax import ast as A
+
+    text = (ROOT / "docs" / "semantics.md").read_text(encoding="utf-8")
+    rows = re.findall(r"^\| `([^`]+)`", text, flags=re.M)
+    for op in A.OPERATORS:
+        assert any(f" {op} " in f" {row} " for row in rows), f"no row for {op}"
+    for prim in A.PRIMITIVES:
+        assert any(row.startswith(prim) or f", `{prim}" in text for row in rows), prim
+    assert "(A1, ..., An)" in rows and "[A1, ..., An]" in rows
+
+
+def shown_commands() -> list[tuple[str, str]]:
+    text = (ROOT / "docs" / "semantics.md").read_text(encoding="utf-8")
+    found = []
+    for block in re.findall(r"```\n(.*?)```", text, flags=re.S):
+        for part in re.split(r"^\$ ", block, flags=re.M)[1:]:
+            command, _, output = part.partition("\n")
+            found.append((command, output))
+    return found
+
+
+@pytest.mark.parametrize(("command", "output"), shown_commands())
+def test_the_commands_shown_print_what_the_page_says(
+        command: str, output: str, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(ROOT)
+    argv = shlex.split(command)
+    assert argv[0] == "rs"
+    main(argv[1:])
+    assert capsys.readouterr().out == output
