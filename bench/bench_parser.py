@@ -15,7 +15,14 @@ tracemalloc peak of one parse (Python allocations only, measured in a separate u
 run) and as ``ru_maxrss`` of a fresh subprocess that imports robotschemas and parses the
 file once (the whole process: interpreter, lark, grammar tables, AST).
 
-Run with ``python -m bench --only parser`` (``--defs``, ``--repeat``, ``--target``).
+Beside it, *checking is linear*: files of chained definitions ``T1 = T0 ; A``,
+``T2 = T1 ; A``, ... (each uses the one before, the case that was quadratic) of 1,000,
+10,000 and 100,000 definitions are parsed and checked, and the CPU time per definition
+at the largest size is compared with the smallest; a linear checker keeps the ratio
+near 1 (the target: at most 2).
+
+Run with ``python -m bench --only parser`` (``--defs``, ``--repeat``, ``--target``,
+``--chain``).
 """
 
 from __future__ import annotations
@@ -32,6 +39,9 @@ import tracemalloc
 from collections.abc import Callable
 
 TARGET_LINES_PER_SECOND = 10_000
+#: the chained files' sizes, and the largest ratio of per-definition check times allowed
+CHAIN_SIZES = (1_000, 10_000, 100_000)
+TARGET_CHAIN_RATIO = 2.0
 
 HEADER = """\
 // Generated benchmark plan for the RS front end (bench/bench_parser.py).
@@ -103,6 +113,31 @@ def generate(n_defs: int = 10_000, seed: int = 0) -> str:
     return "\n".join(out) + "\n"
 
 
+def chained(n_defs: int) -> str:
+    """``n_defs`` definitions, each using the one before: ``T1 = T0 ; A`` ..."""
+    lines = ["port a, b", "schema A(a)(b)", "T0 = A"]
+    lines.extend(f"T{i} = T{i - 1} ; A" for i in range(1, n_defs))
+    return "\n".join(lines) + "\n"
+
+
+def _chain_figures(sizes: tuple[int, ...], repeat: int) -> list[tuple[int, float, float]]:
+    """(definitions, median CPU s of parse + check, median CPU s of check alone)."""
+    from robotschemas.syntax.check import check_program
+    from robotschemas.syntax.parser import parse_program
+
+    out = []
+    for n in sizes:
+        text = chained(n)
+        program = parse_program(text, "chain.rs")
+        if not check_program(program).ok:
+            raise SystemExit(f"bench_parser: the chained file of {n} definitions is not clean")
+        both = _median_time(lambda t=text: check_program(parse_program(t, "chain.rs")),
+                            repeat)[1]
+        check = _median_time(lambda p=program: check_program(p), repeat)[1]
+        out.append((n, both, check))
+    return out
+
+
 def _median_time(fn: Callable[[], object], repeat: int) -> tuple[float, float]:
     """Median wall time and median CPU time (process time) of ``repeat`` calls."""
     wall, cpu = [], []
@@ -142,6 +177,8 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--repeat", type=int, default=3, help="runs per figure (median)")
     ap.add_argument("--target", type=float, default=TARGET_LINES_PER_SECOND,
                     help="lines per second that PASS")
+    ap.add_argument("--chain", default=",".join(str(n) for n in CHAIN_SIZES),
+                    help="sizes of the chained-definition files (comma-separated)")
     args = ap.parse_args(argv)
 
     text = generate(args.defs)
@@ -184,9 +221,22 @@ def main(argv: list[str]) -> int:
     if rss is not None:
         print(f"                      {rss / 1024:8.1f} MiB ru_maxrss of a fresh process "
               "parsing the file")
+    sizes = tuple(int(n) for n in args.chain.split(",") if n.strip())
+    chain = _chain_figures(sizes, args.repeat)
+    print(f"  chained definitions (Ti = Ti-1 ; A), median of {args.repeat}, CPU time:")
+    for n, both, check in chain:
+        print(f"    {n:>9,} definitions  parse + check {both:8.3f} s "
+              f"{n / both:10,.0f} lines/s   check alone {check:8.3f} s "
+              f"({check / n * 1e6:6.1f} us per definition)")
+    small, large = chain[0], chain[-1]
+    ratio = (large[2] / large[0]) / (small[2] / small[0])
     # the verdict uses CPU time: on a shared machine other jobs stretch wall time (the
     # wall-time figure is printed too; on an idle machine the two agree)
     verdict = "PASS" if cpu_rate >= args.target else "MISS"
+    linear = "PASS" if ratio <= TARGET_CHAIN_RATIO else "MISS"
+    print(f"{linear}: checking is linear: per-definition check time at {large[0]:,} "
+          f"definitions is {ratio:.2f}x that at {small[0]:,} (target at most "
+          f"{TARGET_CHAIN_RATIO:g}x)")
     print(f"{verdict}: parse {cpu_rate:,.0f} lines/s of CPU time, {rate:,.0f} lines/s of "
           f"wall time (target {args.target:,.0f} lines/s)")
     return 0

@@ -26,14 +26,15 @@ import difflib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .errors import RSError, RSStaticError
-from .semantics.compile import Compiler
-from .semantics.explore import Exploration, explore
 from .syntax import ast as A
 from .syntax.check import CheckResult, check_program
 from .syntax.parser import parse_program, parse_term
+
+if TYPE_CHECKING:  # the engines are imported when a function here explores
+    from .semantics.explore import Exploration
 
 __all__ = [
     "FrontEnd",
@@ -153,6 +154,9 @@ def program_of(program: A.Program | str, file: str = "<input>") -> A.Program:
 
 def explore_term(program: A.Program | str, expr: str, **options: Any) -> Exploration:
     """Explore the term ``expr`` in the context of ``program`` (text or parsed)."""
+    from .semantics.compile import Compiler
+    from .semantics.explore import explore
+
     model, term = resolve_target(program_of(program), None, expr)
     compiler = Compiler(model)
     return explore(compiler.term(term), model, compiler=compiler, **options)
@@ -160,6 +164,9 @@ def explore_term(program: A.Program | str, expr: str, **options: Any) -> Explora
 
 def explore_definition(program: A.Program | str, name: str, **options: Any) -> Exploration:
     """Explore definition ``name`` of ``program`` (text or parsed)."""
+    from .semantics.compile import Compiler
+    from .semantics.explore import explore
+
     model, term = resolve_target(program_of(program), name, None)
     compiler = Compiler(model)
     return explore(compiler.term(term), model, compiler=compiler, **options)

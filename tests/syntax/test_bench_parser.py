@@ -32,11 +32,20 @@ def test_the_generated_file_is_clean_and_varied(bench: object) -> None:
 
 
 def test_main_prints_the_figures(bench: object, capsys: pytest.CaptureFixture[str]) -> None:
-    code = bench.main(["--defs", "60", "--repeat", "1", "--target", "1"])  # type: ignore
+    code = bench.main(["--defs", "60", "--repeat", "1", "--target", "1",  # type: ignore
+                       "--chain", "50,200"])
     out = capsys.readouterr().out
     assert code == 0
     assert "lines/s" in out and "tracemalloc" in out
+    assert "       200 definitions  parse + check" in out
+    assert "checking is linear: per-definition check time at 200 definitions is" in out
     assert out.rstrip().splitlines()[-1].startswith("PASS: parse ")
+
+
+def test_the_chained_file_uses_each_definition_in_the_next(bench: object) -> None:
+    text = bench.chained(4)  # type: ignore[attr-defined]
+    assert text == "port a, b\nschema A(a)(b)\nT0 = A\nT1 = T0 ; A\nT2 = T1 ; A\nT3 = T2 ; A\n"
+    assert check_program(parse_program(text)).ok
 
 
 def test_python_dash_m_bench_selects_one() -> None:

@@ -10,7 +10,7 @@ import math
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from ..errors import (
     Diagnostic,
@@ -20,10 +20,11 @@ from ..errors import (
     render_diagnostic,
     source_lines,
 )
-from ..syntax import ast as A
-from ..syntax.check import CheckResult, check_program
-from ..syntax.parser import parse_program
 from .files import read_text
+
+if TYPE_CHECKING:  # imported where used: `rs --help` loads none of the front end
+    from ..syntax import ast as A
+    from ..syntax.check import CheckResult
 
 __all__ = ["MAX_COUNT", "MAX_SHOWN", "CommandError", "Loaded", "add_importer_options",
            "at_least_one", "emit_json", "finite", "importer_options", "load", "non_negative",
@@ -91,6 +92,8 @@ def load(path: str, *, require_clean: bool = True, quiet: bool = False,
     """Read, parse and check ``path`` (through its front end, if its suffix has one,
     with ``options``); on errors print them and stop with code 2."""
     from ..loader import translate
+    from ..syntax.check import check_program
+    from ..syntax.parser import parse_program
 
     original = read_text(path)
     name = "<stdin>" if path == "-" else path

@@ -18,7 +18,7 @@ from ..errors import RSError
 from .common import CommandError
 from .files import FileError
 
-__all__ = ["main"]
+__all__ = ["COMMANDS", "build_parser", "main"]
 
 Handler = Callable[[argparse.Namespace], int]
 
@@ -35,27 +35,69 @@ class _Parser(argparse.ArgumentParser):
         return "".join(p + " " for p in parts)
 
 
-def build_parser() -> argparse.ArgumentParser:
+#: every command: (name, aliases, the module that registers it, its one-line help), in
+#: the order ``rs --help`` lists them.  ``rs COMMAND ...`` imports only that command's
+#: module, so that ``rs check`` never loads numpy or the engines; ``rs --help`` lists
+#: the commands from this table without importing any (a test checks that the table
+#: says what the modules register).
+COMMANDS: tuple[tuple[str, tuple[str, ...], str, str], ...] = (
+    ("check", (), "syntax_cmds", "check a program for syntax and static errors"),
+    ("fmt", (), "syntax_cmds", "print a program in canonical form"),
+    ("defs", (), "syntax_cmds", "list a program's definitions: ports and operators"),
+    ("lts", (), "semantics_cmds", "build a plan's labelled transition system"),
+    ("analyze", ("analyse",), "semantics_cmds",
+     "can a plan succeed, abort, get stuck; must it terminate"),
+    ("equal", (), "equivalence_cmds",
+     "are two processes equal (bisimilar, trace equivalent)?"),
+    ("minimize", ("minimise",), "equivalence_cmds",
+     "minimise a plan's LTS (or an .aut file) modulo an equivalence"),
+    ("laws", (), "algebra_cmds", "check every algebraic law the paper claims"),
+    ("simplify", (), "algebra_cmds", "rewrite a definition to normal form, with a proof"),
+    ("run", (), "kernel_cmds", "run a plan in the kernel (virtual time by default)"),
+    ("conform", (), "kernel_cmds", "is a recorded run a behaviour of the semantics"),
+    ("bt", (), "bt_cmds", "behaviour trees: import BehaviorTree.CPP XML as RS"),
+    ("view", (), "view_cmds", "see a run, a counterexample or an LTS in a browser"),
+)
+MODULES = tuple(dict.fromkeys(module for _, _, module, _ in COMMANDS))
+
+
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The parser for ``argv``: with the options of the one command ``argv`` names, or
+    (no command: ``rs --help``) the list of every command, or (a name the table does
+    not know) every module's commands, so that argparse says what is wrong."""
     parser = _Parser(
         prog="rs",
         description="RS (Robot Schemas): check, analyse, compare and run robot task plans.",
     )
     parser.add_argument("--version", action="version", version=f"rs {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for module in _command_modules():
+    command = _command_of(argv)
+    modules = {m for name, aliases, m, _ in COMMANDS if command in (name, *aliases)}
+    if command is None:
+        for name, aliases, _, text in COMMANDS:
+            sub.add_parser(name, aliases=list(aliases), help=text, add_help=False)
+        return parser
+    for module in _command_modules(modules or set(MODULES)):
         module.register(sub)
     return parser
+
+
+def _command_of(argv: Sequence[str] | None) -> str | None:
+    """The command ``argv`` names: its first word that is not an option."""
+    words = list(sys.argv[1:] if argv is None else argv)
+    return next((w for w in words if not w.startswith("-")), None)
 
 
 class _CommandModule(Protocol):
     def register(self, sub: Any) -> None: ...
 
 
-def _command_modules() -> list[_CommandModule]:
-    """The modules that add subcommands, in the order ``rs --help`` lists them."""
+def _command_modules(names: set[str]) -> list[_CommandModule]:
+    """The modules ``names`` that add subcommands, in the order of :data:`MODULES`."""
     found: list[_CommandModule] = []
-    for name in ("syntax_cmds", "semantics_cmds", "equivalence_cmds", "algebra_cmds",
-                 "kernel_cmds", "bt_cmds", "view_cmds"):
+    for name in MODULES:
+        if name not in names:
+            continue
         try:
             found.append(importlib.import_module(f"{__package__}.{name}"))
         except ModuleNotFoundError as e:
@@ -66,8 +108,8 @@ def _command_modules() -> list[_CommandModule]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``rs`` with ``argv`` (default: the process arguments); returns the exit code."""
-    parser = build_parser()
     try:
+        parser = build_parser(argv)
         args = parser.parse_args(argv)
         handler: Handler | None = getattr(args, "handler", None)
         if handler is None:

@@ -18,12 +18,11 @@ from __future__ import annotations
 
 from typing import Any, cast
 
-from lark import Token
-
 from ..errors import RSSyntaxError, Span
 from . import ast as A
 
-__all__ = ["MAX_DIGITS", "MAX_DOMAIN", "Builder", "read_float", "read_int", "tok_span", "unquote"]
+__all__ = ["MAX_DIGITS", "MAX_DOMAIN", "Builder", "Tok", "read_float", "read_int", "tok_span",
+           "unquote"]
 
 Pos = tuple[int, int]
 
@@ -40,7 +39,34 @@ class _Part:
         self.end = end
 
 
-def tok_span(file: str, tok: Token) -> Span:
+class Tok(str):
+    """A token of the fast driver: its text, its terminal and where it is (the
+    attributes of lark's ``Token`` that the builder reads; lark's own tokens, from the
+    fallback parser, are ``str`` with the same attributes, and both are accepted)."""
+
+    type: str
+    start_pos: int
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+    end_pos: int
+
+    @classmethod
+    def make(cls, kind: str, value: str, start_pos: int, line: int, column: int,
+             end_line: int, end_column: int, end_pos: int) -> Tok:
+        tok = str.__new__(cls, value)
+        tok.type = kind
+        tok.start_pos = start_pos
+        tok.line = line
+        tok.column = column
+        tok.end_line = end_line
+        tok.end_column = end_column
+        tok.end_pos = end_pos
+        return tok
+
+
+def tok_span(file: str, tok: Any) -> Span:
     line = tok.line or 0
     col = tok.column or 0
     end_line = tok.end_line or line
@@ -92,11 +118,11 @@ def unquote(s: str) -> str:
 
 
 def _names(children: list[Any]) -> tuple[str, ...]:
-    return tuple(str(c) for c in children if type(c) is Token and c.type == "NAME")
+    return tuple(str(c) for c in children if isinstance(c, str) and cast(Tok, c).type == "NAME")
 
 
 def _nodes(children: list[Any]) -> list[Any]:
-    return [c for c in children if type(c) is not Token]
+    return [c for c in children if not isinstance(c, str)]
 
 
 class Builder:
@@ -113,8 +139,9 @@ class Builder:
 
     # -- positions
     def _start(self, c: Any) -> Pos:
-        if type(c) is Token:
-            return (c.line or 0, c.column or 0)
+        if isinstance(c, str):  # a token
+            t = cast(Tok, c)
+            return (t.line or 0, t.column or 0)
         if type(c) is _Part:
             return c.start
         box = self.boxes.get(id(c))
@@ -124,8 +151,9 @@ class Builder:
         return (s.line, s.col)
 
     def _end(self, c: Any) -> Pos:
-        if type(c) is Token:
-            return (c.end_line or 0, c.end_column or 0)
+        if isinstance(c, str):
+            t = cast(Tok, c)
+            return (t.end_line or 0, t.end_column or 0)
         if type(c) is _Part:
             return c.end
         box = self.boxes.get(id(c))
@@ -143,7 +171,7 @@ class Builder:
     def _part(self, kind: str, value: Any, children: list[Any]) -> _Part:
         return _Part(kind, value, self._start(children[0]), self._end(children[-1]))
 
-    def _err(self, message: str, tok: Token) -> RSSyntaxError:
+    def _err(self, message: str, tok: Any) -> RSSyntaxError:
         return RSSyntaxError(message, tok_span(self.file, tok))
 
     # -- program
@@ -367,7 +395,7 @@ class Builder:
         return A.Instance(name, args, ins, outs, results, label, span=span)
 
     def network(self, children: list[Any]) -> A.Term:
-        comps = tuple(c for c in children if type(c) is not Token and type(c) is not _Part)
+        comps = tuple(c for c in children if not isinstance(c, str) and type(c) is not _Part)
         block = children[-1] if type(children[-1]) is _Part else None
         if len(comps) == 1 and block is None:  # `( T )` is grouping
             self.boxes[id(comps[0])] = (self._start(children[0]), self._end(children[-1]))
@@ -376,7 +404,7 @@ class Builder:
                          span=self._span(children))
 
     def assemblage(self, children: list[Any]) -> A.Assemblage:
-        comps = tuple(c for c in children if type(c) is not Token and type(c) is not _Part)
+        comps = tuple(c for c in children if not isinstance(c, str) and type(c) is not _Part)
         blocks = {c.kind: c.value for c in children if type(c) is _Part}
         return A.Assemblage(comps, blocks.get("connect"), blocks.get("expose"),
                             span=self._span(children))

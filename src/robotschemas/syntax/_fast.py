@@ -2,9 +2,11 @@
 line-end rules inline, and a tight shift/reduce loop over lark's parse table.
 
 Everything that defines the language still comes from ``grammar.lark`` through lark:
-the terminals (and their order and keyword collisions), the parse table and the rule
-callbacks (our :class:`~._build.Builder`).  Only the loop is ours.  On any error the
-caller re-runs lark's own parser on the text, so error messages are lark's (converted by
+the terminals (and their order and keyword collisions), the parse table and the shape
+of every rule's children, stored by ``_tables.py``; the callbacks are our
+:class:`~._build.Builder`'s methods.  Only the loop is ours, and it needs no lark at
+all (``rs check`` of a small file never imports it).  On any error the caller re-runs
+lark's own parser on the text, so error messages are lark's (converted by
 ``parser._convert_error``); this path never decides that a text is wrong by itself.
 """
 
@@ -14,9 +16,8 @@ import re
 from collections.abc import Callable, Iterator
 from typing import Any
 
-from lark import Lark, Token
-from lark.lexer import PatternStr
-from lark.parsers.lalr_analysis import Shift
+from ._build import Tok
+from ._tables import Tables
 
 __all__ = ["FastParser", "Unparsed"]
 
@@ -25,53 +26,63 @@ class Unparsed(Exception):
     """The fast path gave up; the caller falls back to lark (which reports the error)."""
 
 
+class _Tree:
+    """What an inlined rule (``__x_star_n``) builds: its children, for the parent to
+    splice in (lark's default callback builds a ``Tree`` for it, which is spliced)."""
+
+    __slots__ = ("children",)
+
+    def __init__(self, children: list[Any]) -> None:
+        self.children = children
+
+
+def _callback(builder: Any, name: str, expand1: bool, splice: list[int]
+              ) -> Callable[[list[Any]], Any]:
+    """The reduce callback lark would make for a rule with these properties: the
+    spliced children inlined, then a single child passed through (``?rule``), then the
+    builder's method (or, for an inlined rule, a :class:`_Tree`)."""
+    method: Callable[[list[Any]], Any] = getattr(builder, name, None) or _Tree
+    if expand1:
+        inner = method
+
+        def method(children: list[Any]) -> Any:
+            return children[0] if len(children) == 1 else inner(children)
+    if splice:
+        build, at = method, frozenset(splice)
+
+        def method(children: list[Any]) -> Any:
+            out: list[Any] = []
+            for i, c in enumerate(children):
+                if i in at:
+                    out.extend(c.children)
+                else:
+                    out.append(c)
+            return build(out)
+    return method
+
+
 class FastParser:
-    def __init__(self, lark_obj: Lark, continue_after: set[str], continue_before: set[str],
-                 opening: set[str], closing: set[str]) -> None:
-        terms = list(lark_obj.terminals)
-        ignore = set(lark_obj.ignore_tokens)
-        name_re: dict[str, re.Pattern[str]] = {
-            t.name: re.compile(t.pattern.to_regexp()) for t in terms
-            if not isinstance(t.pattern, PatternStr)}
-        # string terminals that a regex terminal also matches in full are keywords: lark
-        # lexes them with the regex terminal and retypes the match; do the same
-        self.retype: dict[str, dict[str, str]] = {}
-        main = []
-        for t in terms:
-            if isinstance(t.pattern, PatternStr):
-                host = next((n for n, rx in name_re.items()
-                             if rx.fullmatch(t.pattern.value) and
-                             _priority(terms, n) == t.priority), None)
-                if host is not None:
-                    self.retype.setdefault(host, {})[t.pattern.value] = t.name
-                    continue
-            main.append(t)
-        main.sort(key=lambda x: (-x.priority, -x.pattern.max_width, -len(x.pattern.value),
-                                 x.name))
-        self.groups = [t.name for t in main]
-        self.master = re.compile("|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})"
-                                          for t in main))
-        self.ignore = ignore
+    def __init__(self, tables: Tables, builder: Any, continue_after: set[str],
+                 continue_before: set[str], opening: set[str], closing: set[str]) -> None:
+        self.retype: dict[str, dict[str, str]] = tables["retype"]
+        self.master = re.compile("|".join(f"(?P<{name}>{rx})"
+                                          for name, rx in tables["terminals"]))
+        self.ignore = set(tables["ignore"])
         self.after = continue_after
         self.before = continue_before
         self.opening = opening
         self.closing = closing
-        parser = lark_obj.parser.parser.parser  # lark's LALR _Parser
-        self.start_states = parser.parse_table.start_states
-        self.end_states = parser.parse_table.end_states
-        # the table with plain-string keys; a reduce is (rule size, rule name, callback)
-        self.table: dict[int, dict[str, tuple[bool, Any]]] = {}
-        for state, row in parser.parse_table.states.items():
-            plain: dict[str, tuple[bool, Any]] = {}
-            for key, (action, arg) in row.items():
-                if action is Shift:
-                    plain[str(key)] = (True, arg)
-                else:
-                    plain[str(key)] = (False, (len(arg.expansion), str(arg.origin.name),
-                                               parser.callbacks[arg]))
-            self.table[state] = plain
+        self.start_states: dict[str, int] = tables["start"]
+        self.end_states: dict[str, int] = tables["end"]
+        callbacks = [(size, origin, _callback(builder, name, expand1, splice))
+                     for size, origin, name, expand1, splice in tables["rules"]]
+        # per state: terminal or rule -> (shift?, next state | (size, rule, callback))
+        self.table: list[dict[str, tuple[bool, Any]]] = [
+            {key: (True, arg) if shift else (False, callbacks[arg])
+             for key, (shift, arg) in row.items()}
+            for row in tables["states"]]
 
-    def tokens(self, text: str, on_comment: Callable[[Token], Any]) -> Iterator[Token]:
+    def tokens(self, text: str, on_comment: Callable[[Tok], Any]) -> Iterator[Tok]:
         """Lex ``text`` and apply the line-end rules (as the post-lexer does), ending
         with ``$END``."""
         match = self.master.match
@@ -85,9 +96,9 @@ class FastParser:
         line_start = 0
         depth = 0
         prev_type: str | None = None
-        pending: Token | None = None
-        last: Token | None = None
-        new: Callable[..., Token] = Token._future_new  # what Token(...) calls, minus a hop
+        pending: Tok | None = None
+        last: Tok | None = None
+        new = Tok.make
         while pos < n:
             m = match(text, pos)
             if m is None:
@@ -135,10 +146,13 @@ class FastParser:
         if pending is not None:
             yield pending
             last = pending
-        yield Token("$END", "", 0, 1, 1) if last is None else Token.new_borrow_pos(
-            "$END", "", last)
+        if last is None:
+            yield new("$END", "", 0, 1, 1, 1, 1, 0)
+        else:
+            yield new("$END", "", last.start_pos, last.line, last.column, last.end_line,
+                      last.end_column, last.end_pos)
 
-    def parse(self, text: str, start: str, on_comment: Callable[[Token], Any]) -> Any:
+    def parse(self, text: str, start: str, on_comment: Callable[[Tok], Any]) -> Any:
         table = self.table
         end_state = self.end_states[start]
         state = self.start_states[start]
@@ -175,9 +189,3 @@ class FastParser:
                     return value
         raise Unparsed("the input ended early")
 
-
-def _priority(terms: list[Any], name: str) -> int:
-    for t in terms:
-        if t.name == name:
-            return int(t.priority)
-    return 0

@@ -22,16 +22,19 @@ import gc
 import threading
 from collections.abc import Iterator
 from functools import lru_cache
-from importlib import resources
-from typing import Any, cast
-
-from lark import Lark, Token
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 from ..errors import RSSyntaxError, Span
 from . import ast as A
-from ._build import Builder, tok_span
+from ._build import Builder, Tok, tok_span
 from ._fast import FastParser, Unparsed
+
+if TYPE_CHECKING:  # lark is imported only to build tables or to explain an error
+    from lark import Lark
+    from lark.exceptions import UnexpectedInput, UnexpectedToken
+
+Token = Tok  # lark's tokens are ``str`` with the same attributes as ours
 
 __all__ = ["grammar_text", "parse_expr", "parse_program", "parse_term"]
 
@@ -66,7 +69,7 @@ _FRIENDLY = {
 
 def grammar_text() -> str:
     """The text of ``grammar.lark`` (the single source of truth for the notation)."""
-    return resources.files(__package__).joinpath("grammar.lark").read_text(encoding="utf-8")
+    return Path(__file__).with_name("grammar.lark").read_text(encoding="utf-8")
 
 
 class _LineEnds:
@@ -100,7 +103,10 @@ class _LineEnds:
 
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
-    """The LALR(1) parser; the AST is built by :class:`Builder` as rules are reduced."""
+    """lark's LALR(1) parser; the AST is built by :class:`Builder` as rules are reduced.
+    Built on first need (an error to explain, or stale stored tables)."""
+    from lark import Lark
+
     return Lark(
         grammar_text(),
         parser="lalr",
@@ -116,8 +122,15 @@ def _parser() -> Lark:
 
 @lru_cache(maxsize=1)
 def _fast() -> FastParser:
-    """The same tables, driven by a leaner loop (see ``_fast.py``)."""
-    return FastParser(_parser(), _CONTINUE_AFTER, _CONTINUE_BEFORE, _BRACKET_OPEN,
+    """The same tables, driven by a leaner loop (see ``_fast.py``): the stored tables
+    when ``grammar.lark`` has not changed since they were made, else lark's."""
+    from . import _tables
+
+    grammar = grammar_text()
+    tables = _tables.load(grammar)
+    if tables is None:
+        tables = _tables.from_lark(_parser(), grammar)
+    return FastParser(tables, _BUILDER, _CONTINUE_AFTER, _CONTINUE_BEFORE, _BRACKET_OPEN,
                       _BRACKET_CLOSE)
 
 
@@ -155,6 +168,8 @@ def _acceptable(err: UnexpectedToken) -> set[str]:
 
 
 def _convert_error(err: UnexpectedInput, file: str, text: str) -> RSSyntaxError:
+    from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
+
     if isinstance(err, UnexpectedToken):
         tok = err.token
         err.expected = _acceptable(err)
@@ -239,21 +254,19 @@ def _lines(text: str) -> list[str]:
 
 def _run(text: str, file: str, start: str) -> tuple[Any, list[A.Comment], frozenset[int]]:
     with _LOCK:  # the builder and the comment list are shared by every parse
-        parser = _parser()
+        fast = _fast()
         _BUILDER.reset(file)
         _COMMENTS.clear()
         collecting = gc.isenabled()
         gc.disable()  # the parse allocates only acyclic objects: no cycles to collect
         try:
             try:
-                result = _fast().parse(text, start, _COMMENTS.append)
+                result = fast.parse(text, start, _COMMENTS.append)
             except Unparsed:
                 # the fast driver found something wrong: let lark's own parser say what
                 _BUILDER.reset(file)
                 _COMMENTS.clear()
-                result = parser.parse(text, start=start)
-        except UnexpectedInput as err:
-            raise _convert_error(err, file, text) from None
+                result = _lark_parse(text, file, start)
         finally:
             if collecting:
                 gc.enable()
@@ -268,6 +281,17 @@ def _run(text: str, file: str, start: str) -> tuple[Any, list[A.Comment], frozen
         kept.append(A.Comment(line, str(tok)[2:], own_line=not before.strip()))
     blanks = frozenset(i + 1 for i, ln in enumerate(lines) if not ln.strip())
     return result, kept, blanks
+
+
+def _lark_parse(text: str, file: str, start: str) -> Any:
+    """Parse with lark's own driver; its errors become located :class:`RSSyntaxError`."""
+    from lark.exceptions import UnexpectedInput
+
+    parser = _parser()
+    try:
+        return parser.parse(text, start=start)
+    except UnexpectedInput as err:
+        raise _convert_error(err, file, text) from None
 
 
 def _check_text(text: object, file: str) -> str:
