@@ -18,8 +18,8 @@ file once (the whole process: interpreter, lark, grammar tables, AST).
 Beside it, *checking is linear*: files of chained definitions ``T1 = T0 ; A``,
 ``T2 = T1 ; A``, ... (each uses the one before, the case that was quadratic) of 1,000,
 10,000 and 100,000 definitions are parsed and checked, and the CPU time per definition
-at the largest size is compared with the smallest; a linear checker keeps the ratio
-near 1 (the target: at most 2).
+at the largest size is compared with the smallest, for parse + check and for the check
+alone; a linear front end keeps both ratios near 1 (the target: at most 2).
 
 Run with ``python -m bench --only parser`` (``--defs``, ``--repeat``, ``--target``,
 ``--chain``).
@@ -229,14 +229,15 @@ def main(argv: list[str]) -> int:
               f"{n / both:10,.0f} lines/s   check alone {check:8.3f} s "
               f"({check / n * 1e6:6.1f} us per definition)")
     small, large = chain[0], chain[-1]
-    ratio = (large[2] / large[0]) / (small[2] / small[0])
+    ratio = max((large[2] / large[0]) / (small[2] / small[0]),
+                (large[1] / large[0]) / (small[1] / small[0]))
     # the verdict uses CPU time: on a shared machine other jobs stretch wall time (the
     # wall-time figure is printed too; on an idle machine the two agree)
     verdict = "PASS" if cpu_rate >= args.target else "MISS"
     linear = "PASS" if ratio <= TARGET_CHAIN_RATIO else "MISS"
-    print(f"{linear}: checking is linear: per-definition check time at {large[0]:,} "
-          f"definitions is {ratio:.2f}x that at {small[0]:,} (target at most "
-          f"{TARGET_CHAIN_RATIO:g}x)")
+    print(f"{linear}: parsing and checking are linear: the time per definition (parse + "
+          f"check, and check alone; the larger ratio) at {large[0]:,} definitions is "
+          f"{ratio:.2f}x that at {small[0]:,} (target at most {TARGET_CHAIN_RATIO:g}x)")
     print(f"{verdict}: parse {cpu_rate:,.0f} lines/s of CPU time, {rate:,.0f} lines/s of "
           f"wall time (target {args.target:,.0f} lines/s)")
     return 0

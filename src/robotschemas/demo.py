@@ -268,7 +268,7 @@ def _lts_page(folder: str, images: str | None) -> str:
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     out = args[0] if args else "out"
-    console = Console()
+    console = Console(soft_wrap=not sys.stdout.isatty())  # piped: lines are not cut
     examples = _examples_dir()
     began = time.perf_counter()
     paper(console, examples)

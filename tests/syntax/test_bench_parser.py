@@ -38,7 +38,7 @@ def test_main_prints_the_figures(bench: object, capsys: pytest.CaptureFixture[st
     assert code == 0
     assert "lines/s" in out and "tracemalloc" in out
     assert "       200 definitions  parse + check" in out
-    assert "checking is linear: per-definition check time at 200 definitions is" in out
+    assert "parsing and checking are linear: the time per definition" in out
     assert out.rstrip().splitlines()[-1].startswith("PASS: parse ")
 
 

@@ -45,6 +45,18 @@ def test_every_rule_has_a_builder_method_or_is_inlined() -> None:
             (origin, name)
 
 
+def test_a_left_recursive_list_grows_in_place() -> None:
+    from robotschemas.syntax._fast import _callback, _Tree
+
+    # `__x_star: __x_star "," item`: the list made so far is extended, never copied
+    # (copying it on every item made parsing quadratic in the number of statements)
+    star = _callback(Builder(), "__x_star", False, [0])
+    items: list[Any] = ["a"]
+    grown = star([_Tree(items), ",", "b"])
+    assert isinstance(grown, _Tree) and grown.children is items
+    assert items == ["a", ",", "b"]
+
+
 def shape(node: Any) -> Any:
     """A node as nested tuples, spans included (equality of nodes ignores spans)."""
     if dataclasses.is_dataclass(node):

@@ -53,10 +53,12 @@ def _callback(builder: Any, name: str, expand1: bool, splice: list[int]
         def method(children: list[Any]) -> Any:
             out: list[Any] = []
             for i, c in enumerate(children):
-                if i in at:
-                    out.extend(c.children)
-                else:
+                if i not in at:
                     out.append(c)
+                elif out:
+                    out.extend(c.children)
+                else:  # a left-recursive list (`x*`) grows in place: no copy, linear
+                    out = c.children
             return build(out)
     return method
 

@@ -21,6 +21,7 @@ Examples
 from __future__ import annotations
 
 import difflib
+import gc
 from dataclasses import dataclass
 
 from ..errors import Diagnostic
@@ -63,10 +64,15 @@ def check_program(program: A.Program) -> CheckResult:
     Never raises for a parsed program: a program nested so deeply that the checks would
     exhaust Python's stack gets one diagnostic saying so.
     """
+    collecting = gc.isenabled()
+    gc.disable()  # the checks build no cycles; collecting while they run doubles the cost
     try:
         return _check(program)
     except RecursionError:
         return CheckResult(Model(program), [_too_deep(program)])
+    finally:
+        if collecting:
+            gc.enable()
 
 
 def _too_deep(program: A.Program) -> Diagnostic:
