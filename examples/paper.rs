@@ -75,7 +75,7 @@ Acquire11[m] = Locate[m]<si> : Grasp[si]
 // (12) unidirectional transcondition
 T12 = P ## Q
 
-// (13) the goal condition GT ends the task T (the seed prints "GT # #T")
+// (13) the goal condition GT ends the task T (the paper's text prints "GT # #T")
 Plan13 = GT ## T
 
 // (14) the invariant IT ends the goal-conditioned task
@@ -116,7 +116,7 @@ Machine24 = Button<t> : (DELAY[t] ## Light)
 // (25) the same after distribution
 Machine25 = Button<t> : DELAY[t] ## Button<t> : Light
 
-// (26) the sleeper radio (the seed prints "Delay," for Delay_v)
+// (26) the sleeper radio (the paper's text prints "Delay," for Delay_v)
 Sleeper26 = (Button ## Dial<v>) : (DELAY[v] ## Radio)
 
 // (27) bidirectional transcondition
@@ -139,10 +139,10 @@ T31 = PV<v1, v2> :: QV[v1, v2]
 Eq32_lhs = A :: B
 Eq32_rhs = A : (B, A :: B)
 
-// (33) synchronous recurring precondition (the seed prints "::" for ":;")
+// (33) synchronous recurring precondition (the paper's text prints "::" for ":;")
 T33 = PV<v1, v2> :; QV[v1, v2]
 
-// (34) :; defined by : and ; (the seed prints "::" for ":;")
+// (34) :; defined by : and ; (the paper's text prints "::" for ":;")
 Eq34_lhs = A :; B
 Eq34_rhs = A : (B ; A :; B)
 

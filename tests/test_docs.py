@@ -90,3 +90,24 @@ def test_the_commands_shown_print_what_the_page_says(
     assert argv[0] == "rs"
     main(argv[1:])
     assert capsys.readouterr().out == output
+
+
+#: modules the lead engineer owns (issue 9), which may still cite the specification
+LEAD_MODULES = {f"semantics/{m}.py" for m in ("core", "compile", "sequential", "concurrent",
+                                               "sharing", "leaves", "automaton_node")} | {
+    f"kernel/_{m}.py" for m in ("core", "plan", "operators", "sharing", "kernel", "leaves",
+                                "automaton", "clock", "python", "trace")}
+
+
+def test_sources_and_examples_refer_to_the_docs_not_outside() -> None:
+    src = ROOT / "src" / "robotschemas"
+    offenders = []
+    for path in [*src.rglob("*.py"), src / "syntax" / "grammar.lark",
+                 *(ROOT / "examples").rglob("*.rs"), *(ROOT / "tests").rglob("*.py")]:
+        rel = path.relative_to(src).as_posix() if path.is_relative_to(src) else ""
+        if rel in LEAD_MODULES or path == Path(__file__):
+            continue
+        text = path.read_text(encoding="utf-8")
+        if re.search(r"\bSPEC\b|\.\./shared", text):
+            offenders.append(str(path.relative_to(ROOT)))
+    assert offenders == []
