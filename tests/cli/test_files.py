@@ -118,3 +118,15 @@ def test_an_unwritable_file_is_one_line(here: Path) -> None:
     with pytest.raises(FileError) as info:
         outputs.write("--aut", fail)
     assert info.value.message == "rs: error: cannot write out.aut: Permission denied"
+
+
+def test_bt_import_never_overwrites_its_tree(here: Path, capsys: Capture) -> None:
+    tree = Path(__file__).resolve().parents[2] / "examples" / "bt" / "fetch.xml"
+    (here / "t.xml").write_text(tree.read_text(encoding="utf-8"), encoding="utf-8")
+    before = (here / "t.xml").read_text(encoding="utf-8")
+    assert main(["bt", "import", "t.xml", "-o", "t.xml"]) == 2
+    assert capsys.readouterr().err == ("rs: error: -o t.xml: that is t.xml, which this "
+                                       "command reads; choose another file\n")
+    assert (here / "t.xml").read_text(encoding="utf-8") == before
+    assert main(["bt", "import", "t.xml", "-o", "t.rs"]) == 0
+    assert (here / "t.rs").read_text(encoding="utf-8").startswith("//")

@@ -25,12 +25,8 @@ def test_the_stored_tables_are_those_of_the_grammar() -> None:
     stored = _tables.load(P.grammar_text())
     assert stored is not None, ("grammar.lark changed: run python tools/grammar_tables.py "
                                 "to store its tables")
-    fresh = _tables.from_lark(P._parser(), P.grammar_text())
-    # the same terminals and rules, whatever numbering lark gives the states
-    assert stored["terminals"] == fresh["terminals"]
-    assert stored["retype"] == fresh["retype"]
-    assert sorted(map(tuple, (r[:4] for r in stored["rules"]))) == \
-        sorted(map(tuple, (r[:4] for r in fresh["rules"])))
+    # numbered canonically, so the same whatever hash seed lark's analysis ran with
+    assert stored == _tables.from_lark(P._parser(), P.grammar_text())
 
 
 def test_a_changed_grammar_is_not_read_from_the_stored_tables() -> None:

@@ -14,6 +14,7 @@ from .common import (
     print_diagnostics,
     read_text,
 )
+from .files import Outputs
 
 __all__ = ["register"]
 
@@ -42,6 +43,7 @@ def _usage(p: argparse.ArgumentParser) -> int:
 def cmd_import(args: argparse.Namespace) -> int:
     from ..bt.importer import import_tree
 
+    outputs = Outputs([args.file, *args.models, *args.controls], {"-o": args.out})
     text = read_text(args.file)
     name = "<stdin>" if args.file == "-" else args.file
     try:
@@ -50,11 +52,7 @@ def cmd_import(args: argparse.Namespace) -> int:
         print_diagnostics([e.diagnostic], text, name)
         raise CommandError("", 2) from None
     if args.out:
-        try:
-            with open(args.out, "w", encoding="utf-8") as f:
-                f.write(rs)
-        except OSError as e:
-            raise CommandError(f"rs: error: cannot write {args.out}: {e.strerror}") from None
+        outputs.write_text("-o", rs)
         sys.stderr.write(f"wrote {args.out}\n")
     else:
         sys.stdout.write(rs)

@@ -86,7 +86,7 @@ def from_lark(lark_obj: Any, grammar: str) -> Tables:
                 rules.append([len(arg.expansion), str(arg.origin.name), str(name),
                               bool(arg.options.expand1 and not arg.alias), splice])
             states[state][str(key)] = [0, rule_index[arg]]
-    return {
+    return _canonical({
         "grammar": checksum(grammar),
         "terminals": [[t.name, t.pattern.to_regexp()] for t in main],
         "retype": retype,
@@ -95,7 +95,45 @@ def from_lark(lark_obj: Any, grammar: str) -> Tables:
         "end": dict(table.end_states),
         "states": states,
         "rules": rules,
-    }
+    })
+
+
+def _canonical(tables: Tables) -> Tables:
+    """The same tables with rules and states numbered in a fixed order (lark's numbering
+    depends on hash seeds, and the stored file should change only with the grammar):
+    rules sorted (those that reduce alike merged), states by a breadth-first walk from
+    the start states in name order, following each state's keys in sorted order."""
+    rules = tables["rules"]
+    # rules that reduce alike (size, origin, callback, shape) are one entry
+    distinct = sorted({repr(r): r for r in rules}.items())
+    index = {key: i for i, (key, _) in enumerate(distinct)}
+    new_rule = {old: index[repr(r)] for old, r in enumerate(rules)}
+    states = tables["states"]
+    new_state: dict[int, int] = {}
+    queue = [tables["start"][k] for k in sorted(tables["start"])]
+    for s in queue:
+        new_state.setdefault(s, len(new_state))
+    walk = list(new_state)
+    i = 0
+    while i < len(walk):
+        row = states[walk[i]]
+        i += 1
+        for key in sorted(row):
+            shift, arg = row[key]
+            if shift and arg not in new_state:
+                new_state[arg] = len(new_state)
+                walk.append(arg)
+    for s in range(len(states)):  # states reached only by a goto (none in LALR)
+        if s not in new_state:
+            new_state[s] = len(new_state)
+            walk.append(s)
+    out_states = [{key: [shift, new_state[arg] if shift else new_rule[arg]]
+                   for key, (shift, arg) in sorted(states[old].items())} for old in walk]
+    return {**tables,
+            "rules": [r for _, r in distinct],
+            "states": out_states,
+            "start": {k: new_state[v] for k, v in tables["start"].items()},
+            "end": {k: new_state[v] for k, v in tables["end"].items()}}
 
 
 def load(grammar: str) -> Tables | None:
