@@ -14,13 +14,6 @@ Capture = pytest.CaptureFixture[str]
 PLAN = "port go, out\nschema A\nRelay = IN[go]<v> : OUT[out, v]\n"
 
 
-@pytest.fixture
-def here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "p.rs").write_text(PLAN, encoding="utf-8")
-    return tmp_path
-
-
 def fails(argv: list[str], capsys: Capture) -> str:
     """Run ``rs argv``; it must exit 2 with one message and no traceback."""
     assert main(argv) == 2

@@ -17,13 +17,6 @@ Capture = pytest.CaptureFixture[str]
 PLAN = "port a, b\nRelay = IN[a]<v> : OUT[b, v]\n"
 
 
-@pytest.fixture
-def here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "p.rs").write_text(PLAN, encoding="utf-8")
-    return tmp_path
-
-
 # ------------------------------------------------------------------------ inputs
 
 def test_a_byte_order_mark_is_accepted(here: Path, capsys: Capture) -> None:
