@@ -56,6 +56,9 @@ def test_help_lists_every_command(capsys: pytest.CaptureFixture[str]) -> None:
         assert all(a in out for a in aliases)
     assert main(["chek", "x.rs"]) == 2
     assert "invalid choice: 'chek'" in capsys.readouterr().err
+    assert main(["-h", "check"]) == 0  # rs's own help, with every command
+    out = " ".join(capsys.readouterr().out.split())
+    assert all(name in out for name, *_ in COMMANDS)
 
 
 def test_print_diagnostics_stops_after_the_limit(capsys: pytest.CaptureFixture[str]) -> None:

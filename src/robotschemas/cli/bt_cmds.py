@@ -10,6 +10,7 @@ from ..errors import RSSyntaxError
 from .common import (
     CommandError,
     add_importer_options,
+    files_read,
     importer_options,
     print_diagnostics,
     read_text,
@@ -43,7 +44,7 @@ def _usage(p: argparse.ArgumentParser) -> int:
 def cmd_import(args: argparse.Namespace) -> int:
     from ..bt.importer import import_tree
 
-    outputs = Outputs([args.file, *args.models, *args.controls], {"-o": args.out})
+    outputs = Outputs(files_read(args), {"-o": args.out})
     text = read_text(args.file)
     name = "<stdin>" if args.file == "-" else args.file
     try:

@@ -27,7 +27,8 @@ if TYPE_CHECKING:  # imported where used: `rs --help` loads none of the front en
     from ..syntax.check import CheckResult
 
 __all__ = ["MAX_COUNT", "MAX_SHOWN", "CommandError", "Loaded", "add_importer_options",
-           "at_least_one", "emit_json", "finite", "importer_options", "load", "non_negative",
+           "at_least_one", "emit_json", "files_read", "finite", "importer_options", "load",
+           "non_negative",
            "plural", "positive", "print_diagnostics", "print_table", "read_text",
            "report_target_errors", "resolve", "whole"]
 
@@ -193,6 +194,13 @@ def add_importer_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--leaf-model", action="append", default=[], metavar="KIND=MODEL",
                    help="restrict abstract leaves: KIND is action, condition or a node ID; "
                    "MODEL is abstract, instant, success or failure (repeatable)")
+
+
+def files_read(args: argparse.Namespace) -> list[str]:
+    """The files a command reads (its FILE, and its ``--schemas``, ``--models`` and
+    ``--controls`` files), which no output option may name."""
+    return [getattr(args, "file", "") or "", *getattr(args, "schemas", []),
+            *getattr(args, "models", []), *getattr(args, "controls", [])]
 
 
 def importer_options(args: argparse.Namespace) -> dict[str, Any]:

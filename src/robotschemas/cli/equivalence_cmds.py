@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
-from .common import CommandError, emit_json, non_negative
+from .common import CommandError, emit_json, files_read, non_negative
 from .files import Outputs
 from .semantics_cmds import add_exploration_options
 
@@ -284,7 +284,8 @@ def cmd_minimize(args: argparse.Namespace) -> int:
         check_method(args.equiv, args.method)  # before exploring
     except ValueError as e:
         raise CommandError(f"rs: error: --{e}") from None
-    outputs = Outputs([args.file], {"--aut": args.aut, "--dot": args.dot, "--svg": args.svg})
+    outputs = Outputs(files_read(args),
+                      {"--aut": args.aut, "--dot": args.dot, "--svg": args.svg})
     aut = _is_aut(args.file)
     if aut and (args.name or args.expr):
         raise CommandError("rs: error: an .aut file takes no NAME or -e")

@@ -20,6 +20,7 @@ from .common import (
     add_importer_options,
     at_least_one,
     emit_json,
+    files_read,
     importer_options,
     load,
     non_negative,
@@ -101,8 +102,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     if (args.name is None) == (args.expr is None):
         raise CommandError("rs: error: give either a definition NAME or -e TERM")
-    outputs = Outputs([args.file, *args.schemas, *getattr(args, "models", []),
-                       *getattr(args, "controls", [])],
+    outputs = Outputs(files_read(args),
                       {"--trace": args.trace, "--timeline": args.timeline,
                        "--html": getattr(args, "html", None)})
     loaded = load(args.file, options=importer_options(args))

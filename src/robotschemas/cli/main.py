@@ -83,9 +83,14 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
 
 
 def _command_of(argv: Sequence[str] | None) -> str | None:
-    """The command ``argv`` names: its first word that is not an option."""
-    words = list(sys.argv[1:] if argv is None else argv)
-    return next((w for w in words if not w.startswith("-")), None)
+    """The command ``argv`` names: its first word that is not an option (None when
+    ``rs``'s own help is asked for first, as in ``rs -h check``)."""
+    for word in sys.argv[1:] if argv is None else argv:
+        if word in ("-h", "--help"):
+            return None
+        if not word.startswith("-"):
+            return word
+    return None
 
 
 class _CommandModule(Protocol):

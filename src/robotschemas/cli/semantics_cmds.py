@@ -14,6 +14,7 @@ from .common import (
     add_importer_options,
     at_least_one,
     emit_json,
+    files_read,
     importer_options,
     load,
     plural,
@@ -138,7 +139,7 @@ def cmd_lts(args: argparse.Namespace) -> int:
     from ..semantics.analysis import stuck_states
     from ..semantics.lts import ABORT, OK
 
-    outputs = Outputs([args.file, *args.models, *args.controls],
+    outputs = Outputs(files_read(args),
                       {"--aut": args.aut, "--dot": args.dot, "--svg": args.svg})
     exp = explore_target(args.file, args.name, args.expr, args, not args.json)
     lts = exp.lts
