@@ -93,7 +93,7 @@ def test_minimize_never_writes_over_its_input(tmp_path: Path,
     write_aut(LTS.from_edges(2, [(0, "a", 1)]), src)
     before = src.read_text()
     code, _, err = run(capsys, "minimize", str(src), "--aut", str(src))
-    assert code == 2 and "is the input file" in err and src.read_text() == before
+    assert code == 2 and "which this command reads" in err and src.read_text() == before
     code, _, err = run(capsys, "minimize", str(src), "--aut", str(tmp_path / "no" / "x.aut"))
     assert code == 2 and "no such folder" in err
 

@@ -19,7 +19,7 @@ from types import FrameType
 from typing import TYPE_CHECKING, Any
 
 from .common import CommandError, emit_json, files_read, non_negative
-from .files import Outputs
+from .files import Outputs, reading
 from .semantics_cmds import add_exploration_options
 
 if TYPE_CHECKING:
@@ -147,15 +147,10 @@ def read_aut_file(path: str) -> LTS:
     from ..equivalence.aut import AutFormatError, read_aut
 
     try:
-        return read_aut(path)
-    except FileNotFoundError:
-        raise CommandError(f"rs: error: cannot read {path}: no such file") from None
-    except IsADirectoryError:
-        raise CommandError(f"rs: error: cannot read {path}: it is a directory") from None
+        with reading(path):
+            return read_aut(path)
     except AutFormatError as e:
         raise CommandError(f"{path}:{e.line}: error: {e.message}") from None
-    except OSError as e:
-        raise CommandError(f"rs: error: cannot read {path}: {e.strerror}") from None
 
 
 def _reachable_part(lts: LTS) -> LTS:

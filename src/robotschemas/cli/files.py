@@ -24,7 +24,7 @@ from contextlib import contextmanager
 
 from ..errors import Diagnostic, RSError, Span, render_diagnostic
 
-__all__ = ["BOM", "FileError", "Outputs", "decode_text", "read_text"]
+__all__ = ["BOM", "FileError", "Outputs", "decode_text", "read_text", "reading"]
 
 BOM = "\ufeff"
 
@@ -78,16 +78,22 @@ def read_text(path: str) -> str:
         if stream is None:  # a text stream (tests replace sys.stdin with one)
             return sys.stdin.read().removeprefix(BOM)
         return decode_text(stream.read(), name)
+    with reading(path), open(path, "rb") as f:
+        data = f.read()
+    return decode_text(data, name)
+
+
+@contextmanager
+def reading(path: str) -> Iterator[None]:
+    """Read ``path`` inside this: a failure to read it is one line, not a traceback."""
     try:
-        with open(path, "rb") as f:
-            data = f.read()
+        yield
     except FileNotFoundError:
         raise FileError(f"rs: error: cannot read {path}: no such file") from None
     except IsADirectoryError:
         raise FileError(f"rs: error: cannot read {path}: it is a directory") from None
     except OSError as e:
         raise FileError(f"rs: error: cannot read {path}: {e.strerror}") from None
-    return decode_text(data, name)
 
 
 def _same_file(a: str, b: str) -> bool:
