@@ -123,3 +123,18 @@ def test_bt_import_never_overwrites_its_tree(here: Path, capsys: Capture) -> Non
     assert (here / "t.xml").read_text(encoding="utf-8") == before
     assert main(["bt", "import", "t.xml", "-o", "t.rs"]) == 0
     assert (here / "t.rs").read_text(encoding="utf-8").startswith("//")
+
+
+def test_rs_view_never_overwrites_its_trace(here: Path, capsys: Capture) -> None:
+    assert main(["run", "p.rs", "Relay", "--input", "a=1@1", "--trace", "t.html"]) == 0
+    before = (here / "t.html").read_bytes()
+    capsys.readouterr()
+    # the default page name is the trace's with .html: here the trace itself
+    assert main(["view", "t.html"]) == 2
+    assert capsys.readouterr().err == ("rs: error: -o t.html: that is t.html, which this "
+                                       "command reads; choose another file\n")
+    assert (here / "t.html").read_bytes() == before
+    assert main(["view", "p.rs", "Relay", "--lts", "-o", "p.rs"]) == 2
+    assert "-o p.rs: that is p.rs, which this command reads" in capsys.readouterr().err
+    assert main(["view", "t.html", "--port", "70000", "--serve"]) == 2
+    assert "argument --port: a port is 0 to 65535, got 70000" in capsys.readouterr().err

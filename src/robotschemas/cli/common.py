@@ -26,11 +26,29 @@ if TYPE_CHECKING:  # imported where used: `rs --help` loads none of the front en
     from ..syntax import ast as A
     from ..syntax.check import CheckResult
 
-__all__ = ["MAX_COUNT", "MAX_SHOWN", "CommandError", "Loaded", "add_importer_options",
-           "at_least_one", "emit_json", "files_read", "finite", "importer_options", "load",
-           "non_negative",
-           "plural", "positive", "print_diagnostics", "print_table", "read_text",
-           "report_target_errors", "resolve", "whole"]
+__all__ = [
+    "MAX_COUNT",
+    "MAX_SHOWN",
+    "CommandError",
+    "Loaded",
+    "add_importer_options",
+    "at_least_one",
+    "emit_json",
+    "files_read",
+    "finite",
+    "importer_options",
+    "load",
+    "non_negative",
+    "plural",
+    "port_number",
+    "positive",
+    "print_diagnostics",
+    "print_table",
+    "read_text",
+    "report_target_errors",
+    "resolve",
+    "whole",
+]
 
 #: at most this many diagnostics are printed; a count of the rest follows
 MAX_SHOWN = 100
@@ -243,6 +261,18 @@ def whole(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
     if abs(value) > MAX_COUNT:
         raise argparse.ArgumentTypeError(f"must be between -{MAX_COUNT} and {MAX_COUNT}")
+    return value
+
+
+def port_number(text: str) -> int:
+    """An argparse type: a TCP port, 0 (any free one) to 65535.
+
+    >>> port_number("8080"), port_number("0")
+    (8080, 0)
+    """
+    value = whole(text)
+    if not 0 <= value <= 65_535:
+        raise argparse.ArgumentTypeError(f"a port is 0 to 65535, got {value}")
     return value
 
 

@@ -15,7 +15,14 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import RSError, RSStaticError
-from .common import CommandError, at_least_one, non_negative, print_diagnostics
+from .common import (
+    CommandError,
+    at_least_one,
+    non_negative,
+    port_number,
+    print_diagnostics,
+)
+from .files import Outputs
 
 __all__ = ["register", "serve_page"]
 
@@ -36,7 +43,7 @@ def register(sub: Any) -> None:
                    help="the program the trace came from (default: the file it names)")
     p.add_argument("--serve", action="store_true",
                    help="serve the page on 127.0.0.1 instead of writing it (Ctrl-C stops)")
-    p.add_argument("--port", type=int, default=0, metavar="N",
+    p.add_argument("--port", type=port_number, default=0, metavar="N",
                    help="the port to serve on (default: any free one)")
     p.add_argument("--serve-for", type=non_negative, metavar="S",
                    help="stop serving after S seconds (default: until interrupted)")
@@ -91,13 +98,14 @@ def cmd_view(args: argparse.Namespace) -> int:
     from ..viz.web.page import trace_page, write_page
 
     path = args.target[0]
+    out = args.output or str(Path(path).with_suffix(".html"))
+    outputs = Outputs([path, args.program or ""], {} if args.serve else {"-o": out})
     trace = Trace.load(path)
     text = trace_page(trace, trace_path=path, program=args.program)
     if args.serve:
         serve_page(lambda: text, args.port, args.serve_for, path)
         return 0
-    out = args.output or str(Path(path).with_suffix(".html"))
-    write_page(out, text)
+    outputs.write("-o", lambda target: write_page(target, text))
     sys.stdout.write(f"wrote {out} ({len(trace)} events, {len(text.encode()) / 1e3:,.0f} kB)\n")
     return 0
 
@@ -113,6 +121,8 @@ def _view_lts(args: argparse.Namespace) -> int:
         raise CommandError("rs: error: --lts takes FILE and NAME (or FILE -e TERM)")
     file = args.target[0]
     name = args.target[1] if len(args.target) == 2 else None
+    out = args.output or f"{name if name else 'term'}-lts.html"
+    outputs = Outputs([file, args.path_trace or ""], {} if args.serve else {"-o": out})
     try:
         exp = explore_target(file, name, args.expr, args, show_progress=True)
     except RSStaticError as e:
@@ -148,8 +158,7 @@ def _view_lts(args: argparse.Namespace) -> int:
     if args.serve:
         serve_page(lambda: text, args.port, args.serve_for, f"the LTS of {what}")
         return 0
-    out = args.output or f"{what if name else 'term'}-lts.html"
-    write_page(out, text)
+    outputs.write("-o", lambda target: write_page(target, text))
     drawn = "nothing drawn" if data["lts"] is None else (
         f"{len(data['lts']['states'])} states drawn")
     sys.stdout.write(f"wrote {out} ({drawn})\n")
