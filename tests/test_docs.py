@@ -14,9 +14,6 @@ from robotschemas.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = sorted([ROOT / "README.md", *(ROOT / "docs").glob("*.md")])
-#: the lead engineer's files, still citing the specification kept outside the repository
-#: (issue 10); when they stop, these xfails turn into failures and go
-OUTSIDE_FOR_NOW = {"design.md", "kernel.md"}
 
 
 def anchors(text: str) -> set[str]:
@@ -50,9 +47,7 @@ def test_every_link_resolves(doc: Path) -> None:
                 f"{doc.name}: {link} names no section of {target.name}"
 
 
-@pytest.mark.parametrize("doc", [
-    pytest.param(d, marks=pytest.mark.xfail(reason="the lead's file (issue 10)"))
-    if d.name in OUTSIDE_FOR_NOW else d for d in DOCS], ids=lambda p: p.name)
+@pytest.mark.parametrize("doc", DOCS, ids=lambda p: p.name)
 def test_no_doc_refers_outside_the_repository(doc: Path) -> None:
     text = doc.read_text(encoding="utf-8")
     for needle in ("../shared", "SPEC.md", "SPEC section", "SPEC's", "/work/"):
