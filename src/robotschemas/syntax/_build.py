@@ -18,12 +18,11 @@ from __future__ import annotations
 
 from typing import Any, cast
 
-from lark import Token
-
 from ..errors import RSSyntaxError, Span
 from . import ast as A
 
-__all__ = ["Builder", "tok_span", "unquote"]
+__all__ = ["MAX_DIGITS", "MAX_DOMAIN", "Builder", "Tok", "read_float", "read_int", "tok_span",
+           "unquote"]
 
 Pos = tuple[int, int]
 
@@ -40,12 +39,63 @@ class _Part:
         self.end = end
 
 
-def tok_span(file: str, tok: Token) -> Span:
+class Tok(str):
+    """A token of the fast driver: its text, its terminal and where it is (the
+    attributes of lark's ``Token`` that the builder reads; lark's own tokens, from the
+    fallback parser, are ``str`` with the same attributes, and both are accepted)."""
+
+    type: str
+    start_pos: int
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+    end_pos: int
+
+    @classmethod
+    def make(cls, kind: str, value: str, start_pos: int, line: int, column: int,
+             end_line: int, end_column: int, end_pos: int) -> Tok:
+        tok = str.__new__(cls, value)
+        tok.type = kind
+        tok.start_pos = start_pos
+        tok.line = line
+        tok.column = column
+        tok.end_line = end_line
+        tok.end_column = end_column
+        tok.end_pos = end_pos
+        return tok
+
+
+def tok_span(file: str, tok: Any) -> Span:
     line = tok.line or 0
     col = tok.column or 0
     end_line = tok.end_line or line
     end_col = tok.end_column or col + len(str(tok))
     return Span(file, line, col, end_line, end_col)
+
+
+#: the longest integer literal (digits): what Python converts to and from text
+MAX_DIGITS = 4300
+#: the most values a range domain ``lo..hi`` may have (the analyser enumerates them)
+MAX_DOMAIN = 1_000_000
+
+
+def read_int(tok: Any, file: str) -> int:
+    """The value of an integer literal token; a located error past :data:`MAX_DIGITS`."""
+    text = str(tok)
+    if len(text) > MAX_DIGITS:
+        raise RSSyntaxError(f"this integer has {len(text):,} digits; at most "
+                            f"{MAX_DIGITS:,} are allowed", tok_span(file, tok))
+    return int(text)
+
+
+def read_float(tok: Any, file: str) -> float:
+    """The value of a float literal token; a located error if it is infinite."""
+    value = float(str(tok))
+    if value in (float("inf"), float("-inf")):
+        raise RSSyntaxError(f"the number {tok} is too large (a number must be below "
+                            "about 1.8e308)", tok_span(file, tok))
+    return value
 
 
 def unquote(s: str) -> str:
@@ -68,11 +118,11 @@ def unquote(s: str) -> str:
 
 
 def _names(children: list[Any]) -> tuple[str, ...]:
-    return tuple(str(c) for c in children if type(c) is Token and c.type == "NAME")
+    return tuple(str(c) for c in children if isinstance(c, str) and cast(Tok, c).type == "NAME")
 
 
 def _nodes(children: list[Any]) -> list[Any]:
-    return [c for c in children if type(c) is not Token]
+    return [c for c in children if not isinstance(c, str)]
 
 
 class Builder:
@@ -89,8 +139,9 @@ class Builder:
 
     # -- positions
     def _start(self, c: Any) -> Pos:
-        if type(c) is Token:
-            return (c.line or 0, c.column or 0)
+        if isinstance(c, str):  # a token
+            t = cast(Tok, c)
+            return (t.line or 0, t.column or 0)
         if type(c) is _Part:
             return c.start
         box = self.boxes.get(id(c))
@@ -100,8 +151,9 @@ class Builder:
         return (s.line, s.col)
 
     def _end(self, c: Any) -> Pos:
-        if type(c) is Token:
-            return (c.end_line or 0, c.end_column or 0)
+        if isinstance(c, str):
+            t = cast(Tok, c)
+            return (t.end_line or 0, t.end_column or 0)
         if type(c) is _Part:
             return c.end
         box = self.boxes.get(id(c))
@@ -119,7 +171,7 @@ class Builder:
     def _part(self, kind: str, value: Any, children: list[Any]) -> _Part:
         return _Part(kind, value, self._start(children[0]), self._end(children[-1]))
 
-    def _err(self, message: str, tok: Token) -> RSSyntaxError:
+    def _err(self, message: str, tok: Any) -> RSSyntaxError:
         return RSSyntaxError(message, tok_span(self.file, tok))
 
     # -- program
@@ -142,13 +194,16 @@ class Builder:
         return A.PortSpec(str(children[0]), dom, span=self._span(children))
 
     def signed_int(self, children: list[Any]) -> _Part:
-        value = int(children[-1])
+        value = read_int(children[-1], self.file)
         return self._part("int", -value if len(children) > 1 else value, children)
 
     def range_domain(self, children: list[Any]) -> A.RangeDomain:
         lo, hi = children[0].value, children[2].value
         if hi < lo:
             raise RSSyntaxError(f"empty range {lo}..{hi}", self._span(children))
+        if hi - lo + 1 > MAX_DOMAIN:
+            raise RSSyntaxError(f"this range has {hi - lo + 1:,} values; a domain may have "
+                                f"at most {MAX_DOMAIN:,}", self._span(children))
         return A.RangeDomain(lo, hi, span=self._span(children))
 
     def enum_item(self, children: list[Any]) -> _Part:
@@ -181,6 +236,11 @@ class Builder:
     def port_lists(self, children: list[Any]) -> _Part:
         ins, outs = children
         return self._part("ports", (ins.value, outs.value), children)
+
+    def head_ports(self, children: list[Any]) -> _Part:
+        """``(ins)(outs)``, or ``(ins)`` alone: the inputs, and no outputs written."""
+        outs = children[1].value if len(children) > 1 else None
+        return self._part("ports", (children[0].value, outs), children)
 
     def result_spec(self, children: list[Any]) -> A.ResultSpec:
         dom = children[2] if len(children) > 2 else None
@@ -268,7 +328,8 @@ class Builder:
         tok = children[-1]
         if tok.type == "STRING":
             return A.Str(unquote(str(tok)), span=span)
-        value: int | float = float(tok) if tok.type == "FLOAT" else int(tok)
+        value: int | float = read_float(tok, self.file) if tok.type == "FLOAT" else \
+            read_int(tok, self.file)
         return A.Num(-value if len(children) > 1 else value, span=span)
 
     def write(self, children: list[Any]) -> A.WriteAction:
@@ -334,7 +395,7 @@ class Builder:
         return A.Instance(name, args, ins, outs, results, label, span=span)
 
     def network(self, children: list[Any]) -> A.Term:
-        comps = tuple(c for c in children if type(c) is not Token and type(c) is not _Part)
+        comps = tuple(c for c in children if not isinstance(c, str) and type(c) is not _Part)
         block = children[-1] if type(children[-1]) is _Part else None
         if len(comps) == 1 and block is None:  # `( T )` is grouping
             self.boxes[id(comps[0])] = (self._start(children[0]), self._end(children[-1]))
@@ -343,7 +404,7 @@ class Builder:
                          span=self._span(children))
 
     def assemblage(self, children: list[Any]) -> A.Assemblage:
-        comps = tuple(c for c in children if type(c) is not Token and type(c) is not _Part)
+        comps = tuple(c for c in children if not isinstance(c, str) and type(c) is not _Part)
         blocks = {c.kind: c.value for c in children if type(c) is _Part}
         return A.Assemblage(comps, blocks.get("connect"), blocks.get("expose"),
                             span=self._span(children))
@@ -376,11 +437,11 @@ class Builder:
 
     def int_(self, children: list[Any]) -> A.Num:
         tok = children[0]
-        return A.Num(int(tok), span=Span(self.file, tok.line, tok.column, tok.end_line,
-                                         tok.end_column))
+        return A.Num(read_int(tok, self.file), span=Span(self.file, tok.line, tok.column,
+                                                         tok.end_line, tok.end_column))
 
     def float_(self, children: list[Any]) -> A.Num:
-        return A.Num(float(children[0]), span=self._span(children))
+        return A.Num(read_float(children[0], self.file), span=self._span(children))
 
     def string(self, children: list[Any]) -> A.Str:
         return A.Str(unquote(str(children[0])), span=self._span(children))
