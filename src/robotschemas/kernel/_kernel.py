@@ -57,7 +57,7 @@ class Kernel(Settling, Recording, Stepping):
                  until: float | None = None, realtime: bool = False,
                  time_scale: float = 1.0, inputs: Sequence[tuple[str, Value, float]] = (),
                  ran_mean: float = 1.0, max_instant_steps: int = 5_000_000,
-                 max_events: int | None = None) -> None:
+                 max_events: int | None = None, record: bool = True) -> None:
         self.plan = plan
         self.schemas = schemas
         self.base_env = plan.base_env
@@ -76,8 +76,10 @@ class Kernel(Settling, Recording, Stepping):
         self.dirty: list[Any] = []  # Definition 7 scopes to normalise
         self.touched: list[Any] = []  # scopes whose holder counts the step changed
         self.deferred: list[Any] = []  # scopes whose ending waits for their normalisation
-        #: the events, flat: each is its kind then its fields (see ``_trace.WIDTH``)
+        #: the events, flat: each is its kind then its fields (see ``_trace.WIDTH``); all
+        #: of them, or (``record`` off) only input, output, error, note and stop
         self.trace: list[Any] = []
+        self.full = record
         self._counted = (0, 0)  # (events, position) counted so far in ``trace``
         self.outputs: list[tuple[str, Value, float]] = []
         self.errors: list[tuple[int, str]] = []
@@ -307,6 +309,8 @@ class Kernel(Settling, Recording, Stepping):
             e.on_tick(k)
         if self.pending or self.dirty:
             self.settle()
+        if len(self.trace) > self.flush_at:
+            self.flush_trace()
 
     # ------------------------------------------------------------ randomness
     def choose(self, options: list[Any]) -> Any:

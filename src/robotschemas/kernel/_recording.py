@@ -4,6 +4,13 @@ Every event is appended as its kind, its time and its fields, one after another 
 list (``_trace.WIDTH`` gives each kind's size); the trace turns them into dicts only
 when read.  Only instances and primitives get ids; operators appear through ``kill``
 events.
+
+Two modes change what is kept.  With ``full`` off (``run(..., trace=False)``, ``rs run
+--trace off``) only the events the environment sees (``input``, ``output``), the
+diagnostics (``error``, ``note``) and the ``stop`` are recorded; ids are given all the
+same (``EXISTS`` binds them).  With a ``stream`` (``_stream.TraceWriter``) the record
+is a buffer: between steps, once it holds more than ``flush_at`` slots, its events are
+written out and it is emptied (kept, when an observer reads it while the run goes on).
 """
 
 from __future__ import annotations
@@ -13,6 +20,7 @@ from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
 
 from ._core import STATUS_TEXT, Proc
+from ._stream import FLUSH_SLOTS, TraceWriter
 from ._trace import CREATE, END, ERROR, KILL, MIN_WIDTH, NOTE, count_events
 
 __all__ = ["Recording"]
@@ -28,6 +36,18 @@ class Recording:
     finished: bool
     _counted: tuple[int, int]
     _victims: list[list[int]]
+    #: whether every event is recorded (else only input, output, error, note, stop)
+    full: bool = True
+    #: where the events go while the run goes on (None: kept in ``trace``)
+    stream: TraceWriter | None = None
+    #: flush the record to the stream once it holds more slots than this
+    flush_at: int = 1 << 62
+    #: keep the record when flushing (an observer reads it while the run goes on)
+    keep_trace: bool = False
+    _written = 0  # slots of ``trace`` already written to the stream
+    #: events not recorded (``full`` off), counted for the event limit
+    unrecorded = 0
+    _flushed = 0  # events written to the stream and removed from ``trace``
 
     if TYPE_CHECKING:  # provided by the kernel or another of its parts
         def now(self) -> float:
@@ -44,12 +64,18 @@ class Recording:
         (``_trace.label_of``)."""
         self.next_id += 1
         proc.id = self.next_id
-        self.trace.extend((CREATE, self.now(), proc.id, name, label, proc.cx.owner, site,
-                           None if args == {} else args))
+        if self.full:
+            self.trace.extend((CREATE, self.now(), proc.id, name, label, proc.cx.owner,
+                               site, args or None))
+        else:
+            self.unrecorded += 1
 
     def record_end_id(self, pid: int, status: int, cause: str, binds: Any) -> None:
         """Record the end of the process with id ``pid`` (an instance that handed its
         place over to a tail call exists only as that id)."""
+        if not self.full:
+            self.unrecorded += 1
+            return
         text = "stopped" if cause == "stopped" else STATUS_TEXT[status]
         self.trace.extend((END, self.now(), pid, text, cause, binds))
         if cause == "killed" and self._victims:
@@ -58,7 +84,10 @@ class Recording:
     @contextmanager
     def killing(self, proc: Proc, op: str) -> Iterator[None]:
         victims: list[int] = []
-        self.trace.extend((KILL, self.now(), proc.cx.owner, op, victims))
+        if self.full:
+            self.trace.extend((KILL, self.now(), proc.cx.owner, op, victims))
+        else:
+            self.unrecorded += 1
         self._victims.append(victims)
         try:
             yield
@@ -77,12 +106,36 @@ class Recording:
 
     def _check_events(self) -> None:
         assert self.max_events is not None
-        if len(self.trace) > MIN_WIDTH * self.max_events and not self.finished \
-                and self.events_so_far() > self.max_events:
+        if len(self.trace) > MIN_WIDTH * (self.max_events - self._flushed - self.unrecorded) \
+                and not self.finished and self.events_so_far() > self.max_events:
             self._finish_run("running", f"event limit: more than {self.max_events} events")
 
     def events_so_far(self) -> int:
-        """How many events have been recorded (counted on from the last call)."""
+        """How many events have been recorded (counted on from the last call), those
+        already written to the stream included."""
         n, pos = count_events(self.trace, *self._counted)
         self._counted = (n, pos)
-        return n
+        return self._flushed + self.unrecorded + n
+
+    def start_stream(self, stream: TraceWriter, keep: bool = False) -> None:
+        """Write the events to ``stream`` as the run goes on (``keep``: and keep them)."""
+        self.stream = stream
+        self.keep_trace = keep
+        self.flush_at = FLUSH_SLOTS
+
+    def flush_trace(self) -> None:
+        """Write the events recorded since the last flush to the stream; empty the
+        record unless it is kept.  Called between steps only (no event is still being
+        filled in then, such as a ``kill``'s victims)."""
+        stream = self.stream
+        if stream is None:
+            return
+        trace = self.trace
+        stream.write(trace[self._written:] if self._written else trace)
+        if self.keep_trace:
+            self._written = len(trace)
+            self.flush_at = self._written + FLUSH_SLOTS
+            return
+        self._flushed = self.events_so_far()
+        self._counted = (0, 0)
+        trace.clear()

@@ -70,6 +70,9 @@ class Stepping:
     pending: list[Proc]
     dirty: list[Any]
     trace: list[Any]
+    full: bool
+    unrecorded: int
+    flush_at: int
     outputs: list[tuple[str, Value, float]]
     envs: list[Any]
     steps: int
@@ -89,6 +92,9 @@ class Stepping:
             ...
 
         def _check_events(self) -> None:
+            ...
+
+        def flush_trace(self) -> None:
             ...
 
         def _finish_run(self, status: str, reason: str = "") -> None:
@@ -117,6 +123,7 @@ class Stepping:
         jobs = self.jobs
         pending = self.pending
         limit = self.max_instant_steps
+        trace = self.trace
         while jobs:
             w = jobs.popleft()
             w.queued = False
@@ -130,6 +137,8 @@ class Stepping:
                 return
             if self.steps - self.steps_mark > limit:
                 self._overrun()
+            if len(trace) > self.flush_at:
+                self.flush_trace()
 
     def after_step(self) -> None:
         """Settle after a step taken outside the queue (by a Python task)."""
@@ -139,6 +148,8 @@ class Stepping:
             self._check_events()
         if self.steps - self.steps_mark > self.max_instant_steps:
             self._overrun()
+        if len(self.trace) > self.flush_at:
+            self.flush_trace()
 
     def _overrun(self) -> None:
         self.steps_mark = self.steps
@@ -149,7 +160,10 @@ class Stepping:
         v = slot.value
         slot.value = EMPTY
         self.steps += 1
-        self.trace.extend((READ, self.now(), proc.id, port, v))
+        if self.full:
+            self.trace.extend((READ, self.now(), proc.id, port, v))
+        else:
+            self.unrecorded += 1
         if slot.writers:
             self.poke_all(slot.writers)
         return v
@@ -157,7 +171,10 @@ class Stepping:
     def put(self, slot: Slot, v: Any, proc: Proc, port: str) -> None:
         slot.value = v
         self.steps += 1
-        self.trace.extend((WRITE, self.now(), proc.id, port, v))
+        if self.full:
+            self.trace.extend((WRITE, self.now(), proc.id, port, v))
+        else:
+            self.unrecorded += 1
         if slot.readers:
             self.poke_all(slot.readers)
 
@@ -165,7 +182,10 @@ class Stepping:
         src = tr.src
         src.value = EMPTY
         self.steps += 1
-        self.trace.extend((TRANSFER, self.now(), tr.label, v, tr.visible))
+        if self.full:
+            self.trace.extend((TRANSFER, self.now(), tr.label, v, tr.visible))
+        else:
+            self.unrecorded += 1
         for t in tr.targets:
             t.value = v
             if t.readers:

@@ -29,6 +29,7 @@ Examples
 
 from __future__ import annotations
 
+import itertools
 import json
 from collections.abc import Iterable, Iterator
 from pathlib import Path
@@ -36,13 +37,17 @@ from typing import Any
 
 from ..errors import RSError
 
-__all__ = ["FORMAT", "MIN_WIDTH", "WIDTH", "Trace", "count_events", "event_dict", "label_of",
-           "unflatten"]
+__all__ = ["FIELDS", "FORMAT", "MIN_WIDTH", "RECORDED_OUTPUTS", "VERSION", "WIDTH", "Trace", "count_events",
+           "event_dict", "label_of", "unflatten"]
 
 FORMAT = "robotschemas-trace"
 VERSION = 1
+#: the header's ``recorded`` of a run whose trace was off (``run(..., trace=False)``):
+#: only input, output, error, note and stop events were kept
+RECORDED_OUTPUTS = "outputs"
 
-_FIELDS: dict[str, tuple[str, ...]] = {
+#: each event kind's fields, in the order the kernel records them
+FIELDS: dict[str, tuple[str, ...]] = {
     "create": ("id", "name", "label", "parent", "site", "args"),
     "end": ("id", "status", "cause", "bindings"),
     "read": ("id", "port", "value"),
@@ -61,7 +66,7 @@ CREATE, END, READ, WRITE, TRANSFER = "create", "end", "read", "write", "transfer
 INPUT, OUTPUT, KILL, ERROR, NOTE, STOP = "input", "output", "kill", "error", "note", "stop"
 
 #: slots one event takes in the kernel's flat record: its kind, its time, its fields
-WIDTH = {kind: 2 + len(fields) for kind, fields in _FIELDS.items()}
+WIDTH = {kind: 2 + len(fields) for kind, fields in FIELDS.items()}
 MIN_WIDTH = min(WIDTH.values())
 
 
@@ -101,7 +106,7 @@ def event_dict(raw: tuple[Any, ...]) -> dict[str, Any]:
     """The JSON form of one recorded event."""
     kind = raw[0]
     out: dict[str, Any] = {"kind": kind, "t": raw[1]}
-    for name, value in zip(_FIELDS[kind], raw[2:], strict=False):
+    for name, value in zip(FIELDS[kind], raw[2:], strict=False):
         out[name] = dict(value) if isinstance(value, dict) else (
             list(value) if isinstance(value, list) else value)
     if kind == "end" and out.get("bindings") is None:
@@ -126,15 +131,19 @@ class Trace:
 
     def __init__(self, header: dict[str, Any], raw: Iterable[tuple[Any, ...]] = (),
                  events: list[dict[str, Any]] | None = None,
-                 flat: list[Any] | None = None) -> None:
+                 flat: list[Any] | None = None, *, file: str | Path | None = None,
+                 count: int | None = None) -> None:
         """From the kernel's flat record (``flat``), from event tuples (``raw``, laid out
-        flat here), or from loaded event dicts (``events``)."""
+        flat here), from loaded event dicts (``events``), or from the file a run
+        streamed its events to (``file``, read when the events are first asked for;
+        ``count`` events)."""
         self.header = header
         if flat is None:
             flat = [field for event in raw for field in event]
         self._flat = flat  # read into dicts when first asked for
         self._events = events
-        self._count: int | None = None
+        self._count: int | None = count
+        self.file = None if file is None else str(file)
 
     def __len__(self) -> int:
         if self._events is not None:
@@ -144,9 +153,13 @@ class Trace:
         return self._count
 
     def events(self) -> list[dict[str, Any]]:
-        """Every event as a dict (see the module doc)."""
+        """Every event as a dict (see the module doc); a streamed trace is read from its
+        file now."""
         if self._events is None:
-            self._events = [event_dict(r) for r in unflatten(self._flat)]
+            if self.file is not None:
+                self._events = Trace.load(self.file).events()
+            else:
+                self._events = [event_dict(r) for r in unflatten(self._flat)]
             self._flat = []  # the dicts are the trace from now on
         return self._events
 
@@ -178,7 +191,7 @@ class Trace:
                           f"supported (this is version {VERSION})")
         events = data.get("events")
         if not isinstance(events, list) or not all(
-                isinstance(e, dict) and e.get("kind") in _FIELDS and
+                isinstance(e, dict) and e.get("kind") in FIELDS and
                 isinstance(e.get("t"), int | float) for e in events):
             raise RSError(f"{where}: malformed events")
         header = {k: v for k, v in data.items() if k not in ("format", "version", "events")}
@@ -186,14 +199,32 @@ class Trace:
 
     @staticmethod
     def load(path: str | Path) -> Trace:
+        """Read a trace in either form, told apart by content: one JSON object with its
+        ``events`` (:meth:`save`), or JSON lines (a header line whose ``layout`` is
+        ``lines``, then one event per line, as ``rs run --trace`` streams them)."""
+        from ._stream import LAYOUT, read_lines
+
+        where = str(path)
         try:
             with open(path, encoding="utf-8") as f:
-                data = json.load(f)
+                first = f.readline()
+                try:
+                    head = json.loads(first)
+                except json.JSONDecodeError:
+                    head = None  # an object spread over several lines
+                if isinstance(head, dict) and head.get("layout") == LAYOUT \
+                        and "events" not in head:
+                    header, events = read_lines(itertools.chain([first], f), where)
+                    return Trace(header, events=events)
+                data = head if isinstance(head, dict) and "events" in head \
+                    else json.loads(first + f.read())
         except FileNotFoundError:
             raise RSError(f"cannot read {path}: no such file") from None
         except json.JSONDecodeError as e:
             raise RSError(f"cannot read {path}: not JSON ({e.msg}, line {e.lineno})") \
                 from None
+        except UnicodeDecodeError:
+            raise RSError(f"cannot read {path}: not UTF-8 text") from None
         except OSError as e:
             raise RSError(f"cannot read {path}: {e.strerror}") from None
-        return Trace.from_json(data, str(path))
+        return Trace.from_json(data, where)

@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .._limits import deep_recursion
-from ..errors import RSRuntimeError
+from ..errors import RSError, RSRuntimeError
 from ..expressions import Value, format_value
 from ..loader import read_source, resolve_target
 from ..semantics.compile import Compiler
@@ -43,7 +43,7 @@ from ..semantics.lts import OK, TICK
 from ..semantics.sequential import ZeroTimeLoop
 from ..syntax import ast as A
 from ..syntax.model import Model
-from ._trace import Trace
+from ._trace import RECORDED_OUTPUTS, Trace
 
 __all__ = ["Conformance", "LabelStep", "conforms", "trace_labels"]
 
@@ -280,7 +280,11 @@ def conforms(program: str | A.Program, name: str | None, trace: Trace, *,
     states reachable between two labels, ``max_live`` the live instances of one state,
     ``timeout`` the seconds the check may take; passing a bound is inconclusive.  Text
     read from a ``file`` of another notation (a ``.xml`` tree) goes through its front
-    end."""
+    end.  A trace recorded with the trace off (``run(..., trace=False)``) lacks the
+    transfers the check needs, and is refused."""
+    if trace.header.get("recorded") == RECORDED_OUTPUTS:
+        raise RSError("this trace was recorded with the trace off (only inputs and "
+                      "outputs): it cannot be checked; run again with the full trace")
     prog = read_source(file or "<input>", program, options).program \
         if isinstance(program, str) else program
     with deep_recursion():

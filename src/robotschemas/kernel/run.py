@@ -27,7 +27,8 @@ from ..syntax.parser import parse_expr
 from ..syntax.printer import format_term
 from ._kernel import Kernel
 from ._plan import compile_plan
-from ._trace import Trace
+from ._stream import RESULT_FIELDS, streaming
+from ._trace import RECORDED_OUTPUTS, Trace
 from .api import SchemaSet, load_schemas
 
 __all__ = ["RunResult", "parse_input", "run", "run_file"]
@@ -133,7 +134,8 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
         inputs: Sequence[str | tuple[str, Value, float]] = (), ran_mean: float = 1.0,
         max_instant_steps: int = 5_000_000, max_events: int | None = None,
         file: str | None = None, source: str | None = None,
-        observer: Any = None, options: Mapping[str, Any] | None = None) -> RunResult:
+        observer: Any = None, options: Mapping[str, Any] | None = None,
+        trace: bool = True, trace_to: str | Path | None = None) -> RunResult:
     """Run definition ``name`` (or the term text ``term``) of ``program``.
 
     ``schemas``: the Python side (a :class:`SchemaSet`, a path to a ``.py`` file, a
@@ -145,6 +147,13 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     (``start(kernel)``/``stop()``) watches the run, e.g. the live terminal view.
     Text read from a ``file`` of another notation (a ``.xml`` behaviour tree) goes
     through that notation's front end, with ``options``.
+
+    ``trace=False`` records only the events the environment sees (``input``,
+    ``output``), errors, notes and the ``stop``: outputs, status, bindings and errors
+    are those of the full trace, the run is faster, and its trace cannot be checked
+    by :func:`conforms`.  ``trace_to`` streams every event to that file as JSON lines
+    while the run goes on (``_stream``); the result's ``trace`` then keeps only its
+    header and its count, and reads its events from the file when asked for them.
     """
     if (name is None) == (term is None):
         raise RSError("give either a definition name or a term")
@@ -176,16 +185,11 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
             raise RSError(f"input {port}={format_value(value)}: the value is not in the "
                           f"domain of port {port!r} ({shown})")
         scripted.append((port, value, t))
+    if trace_to is not None and not trace:
+        raise RSError("a trace streamed to a file is the full trace: not with trace off")
     k = Kernel(plan, sset, seed=seed, until=until, realtime=realtime, time_scale=time_scale,
                inputs=scripted, ran_mean=ran_mean, max_instant_steps=max_instant_steps,
-               max_events=max_events)
-    if observer is not None:
-        observer.start(k)
-    try:
-        k.run()
-    finally:
-        if observer is not None:
-            observer.stop()
+               max_events=max_events, record=trace)
     header: dict[str, Any] = {
         "program": file or prog.file,
         "definition": name,
@@ -196,18 +200,33 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
         "time_scale": time_scale if realtime else None,
         "until": until,
         "inputs": [f"{p}={v!r}@{t:g}" for p, v, t in scripted],
-        "status": k.status,
-        "reason": k.reason,
-        "time": k.end_time,
-        "bindings": dict(k.final_binds),
         "ins": list(plan.ins),
         "outs": list(plan.outs),
         "sites": plan.sites,
-        "waiting": k.waiting,
     }
-    trace = Trace(header, flat=k.trace)
+    if not trace:
+        header["recorded"] = RECORDED_OUTPUTS
+    with streaming(trace_to, header) as writer:
+        if writer is not None:
+            k.start_stream(writer, keep=observer is not None)
+        if observer is not None:
+            observer.start(k)
+        try:
+            k.run()
+        finally:
+            if observer is not None:
+                observer.stop()
+        header.update(status=k.status, reason=k.reason, time=k.end_time,
+                      bindings=dict(k.final_binds), waiting=k.waiting)
+        if writer is not None:
+            k.flush_trace()
+            writer.finish({n: header[n] for n in RESULT_FIELDS})
+    if writer is None:
+        events = Trace(header, flat=k.trace)
+    else:
+        events = Trace(header, file=trace_to, count=writer.events)
     return RunResult(
-        status=k.status, time=k.end_time, bindings=dict(k.final_binds), trace=trace,
+        status=k.status, time=k.end_time, bindings=dict(k.final_binds), trace=events,
         outputs=[{"port": p, "value": v, "time": t} for p, v, t in k.outputs],
         waiting=k.waiting,
         errors=[{"id": i, "message": m} for i, m in k.errors],

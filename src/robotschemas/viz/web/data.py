@@ -28,7 +28,7 @@ from typing import Any
 
 from ...errors import RSError
 from ...kernel import Trace
-from ...kernel._trace import _FIELDS as _TRACE_FIELDS
+from ...kernel._trace import FIELDS as _TRACE_FIELDS
 from ...syntax import ast as A
 from .tree import TreeNode, instance_tree, match_steps, plan_tree
 
