@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import hashlib
 import sys
 from typing import Any
@@ -30,7 +31,10 @@ from .common import (
 )
 from .files import Outputs
 
-__all__ = ["register"]
+__all__ = ["TRACE_OFF", "register"]
+
+#: ``rs run --trace off``: no trace file, and only inputs, outputs, errors, notes kept
+TRACE_OFF = "off"
 
 
 def register(sub: Any) -> None:
@@ -58,7 +62,9 @@ def register(sub: Any) -> None:
                    help="mean delay of RAN in time units (default 1)")
     p.add_argument("--max-events", type=at_least_one, default=2_000_000, metavar="N",
                    help="stop (status running) after N events (default 2000000)")
-    p.add_argument("--trace", metavar="F.json", help="save every event as JSON")
+    p.add_argument("--trace", metavar="F.jsonl",
+                   help="stream every event to F as JSON lines while the run goes on; "
+                   "'off': record only inputs, outputs, errors and notes (faster)")
     p.add_argument("--timeline", metavar="F.svg", help="draw the run (svg, png or pdf)")
     p.add_argument("--html", metavar="F.html",
                    help="write the run as a page for the browser (see rs view)")
@@ -102,9 +108,16 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     if (args.name is None) == (args.expr is None):
         raise CommandError("rs: error: give either a definition NAME or -e TERM")
+    trace_off = args.trace == TRACE_OFF
+    if trace_off:
+        needs = [opt for opt, given in (("--timeline", args.timeline), ("--html", args.html),
+                                        ("--serve", args.serve)) if given]
+        if needs:
+            raise CommandError(f"rs: error: {needs[0]} draws every event: it cannot be "
+                               "used with --trace off")
     outputs = Outputs(files_read(args),
-                      {"--trace": args.trace, "--timeline": args.timeline,
-                       "--html": getattr(args, "html", None)})
+                      {"--trace": None if trace_off else args.trace,
+                       "--timeline": args.timeline, "--html": getattr(args, "html", None)})
     loaded = load(args.file, options=importer_options(args))
     schemas = _schemas(args.schemas)
     live: Any = None
@@ -115,11 +128,15 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         live = LiveView()
     try:
-        result = run(loaded.program, args.name, term=args.expr, schemas=schemas,
-                     seed=args.seed, until=args.until, realtime=args.realtime,
-                     time_scale=args.time_scale, inputs=args.input,
-                     ran_mean=args.ran_mean, max_events=args.max_events, file=loaded.path,
-                     source=loaded.source, observer=live)
+        with contextlib.ExitStack() as stack:
+            stream = stack.enter_context(outputs.target("--trace")) \
+                if "--trace" in outputs else None
+            result = run(loaded.program, args.name, term=args.expr, schemas=schemas,
+                         seed=args.seed, until=args.until, realtime=args.realtime,
+                         time_scale=args.time_scale, inputs=args.input,
+                         ran_mean=args.ran_mean, max_events=args.max_events,
+                         file=loaded.path, source=loaded.source, observer=live,
+                         trace=not trace_off, trace_to=stream)
     except RSStaticError as e:
         if args.serve:
             live.close()
@@ -144,8 +161,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             wrote.append(f"page {args.html}")
         if args.serve:
             live.finish(page, {k: v for k, v in result.trace.header.items()})
-    if args.trace:
-        outputs.write("--trace", result.trace.save)
+    if "--trace" in outputs:
         wrote.append(f"trace {args.trace}")
     if args.timeline:
         from ..viz.timeline import draw_timeline
