@@ -70,7 +70,8 @@ def test_a_link_is_replaced_not_followed(here: Path, capsys: Capture) -> None:
     assert main(["run", "p.rs", "Relay", "--input", "a=1@1", "--trace", "t.json"]) == 0
     assert (here / "precious.json").read_text(encoding="utf-8") == "keep me"
     assert not (here / "t.json").is_symlink()
-    assert json.loads((here / "t.json").read_text(encoding="utf-8"))["status"] == "ok"
+    last = (here / "t.json").read_text(encoding="utf-8").splitlines()[-1]
+    assert json.loads(last)["result"]["status"] == "ok"  # the trace, as JSON lines
     assert "wrote trace t.json" in capsys.readouterr().out
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from robotschemas.cli.main import main
+from robotschemas.kernel import Trace
 from robotschemas.kernel.demo import examples_dir
 
 ROBOTS = examples_dir()
@@ -54,7 +55,9 @@ def test_run_trace_timeline_and_conform(plan: Path, tmp_path: Path,
     changed.write_text(plan.read_text() + "// edited\n")
     assert main(["conform", str(changed), "Relay", str(trace)]) == 0
     assert "has changed since the trace was recorded" in capsys.readouterr().err
-    data = json.loads(trace.read_text())
+    lines = [json.loads(line) for line in trace.read_text().splitlines()]
+    assert lines[0]["layout"] == "lines" and lines[-1]["result"]["status"] == "ok"
+    data = Trace.load(trace).to_json()  # edited and saved as one object, the other form
     for e in data["events"]:
         if e["kind"] == "output":
             e["value"] = 0
