@@ -89,9 +89,9 @@ def test_malformed_lines_are_named(tmp_path: Path) -> None:
     path = tmp_path / "t.jsonl"
     run(RELAY, "Relay", inputs=["a=1@1"], trace_to=path)
     lines = path.read_text().splitlines()
-    for bad, message in ((lines[:3] + ["{oops"], "line 4 is not JSON"),
-                         (lines[:3] + ['{"kind": "jump", "t": 0}'], "line 4 is not an event"),
-                         (lines + ['{"kind": "stop", "t": 0}'], "comes after the result"),
+    for bad, message in (([*lines[:3], "{oops"], "line 4 is not JSON"),
+                         ([*lines[:3], '{"kind": "jump", "t": 0}'], "line 4 is not an event"),
+                         ([*lines, '{"kind": "stop", "t": 0}'], "comes after the result"),
                          ([], "not JSON")):
         path.write_text("\n".join(bad) + "\n")
         with pytest.raises(RSError, match=message):

@@ -23,8 +23,8 @@ Examples
 >>> w = TraceWriter(out, "<mem>", {"seed": 0})
 >>> w.write(["input", 0.0, "a", 1, "stop", 0.0, "ok", ""])
 >>> w.finish({"status": "ok"})
->>> [line[:30] for line in out.getvalue().splitlines()][1:]
-['{"kind":"input","t":0.0,"port"', '{"kind":"stop","t":0.0,"status', '{"result":{"status":"ok","even']
+>>> [line[:16] for line in out.getvalue().splitlines()][1:]
+['{"kind":"input",', '{"kind":"stop","', '{"result":{"stat']
 >>> header, events = read_lines(io.StringIO(out.getvalue()), "<mem>")
 >>> header["status"], [e["kind"] for e in events]
 ('ok', ['input', 'stop'])

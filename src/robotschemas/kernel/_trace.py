@@ -37,8 +37,8 @@ from typing import Any
 
 from ..errors import RSError
 
-__all__ = ["FIELDS", "FORMAT", "MIN_WIDTH", "RECORDED_OUTPUTS", "VERSION", "WIDTH", "Trace", "count_events",
-           "event_dict", "label_of", "unflatten"]
+__all__ = ["FIELDS", "FORMAT", "MIN_WIDTH", "RECORDED_OUTPUTS", "VERSION", "WIDTH", "Trace",
+           "count_events", "event_dict", "label_of", "unflatten"]
 
 FORMAT = "robotschemas-trace"
 VERSION = 1
