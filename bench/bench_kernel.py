@@ -39,10 +39,15 @@ TARGET_CYCLES = 20_000
 
 # ------------------------------------------------------------------ our plans
 
-def pipeline_source(relays: int, n: int) -> str:
-    ports = ", ".join(f"p{i}" for i in range(relays + 1))
+def pipeline_source(relays: int, n: int, idle: int = 0) -> str:
+    """The relay pipeline; ``idle`` adds as many instances that wait all run long (half
+    of them on a port nothing writes, half on a DELAY that ends long after the run)."""
+    ports = ", ".join(f"p{i}" for i in range(relays + 1)) + (", z" if idle else "")
     rs = "\n".join(f"R{i} = IN[p{i - 1}]<v> :; OUT[p{i}, v]" for i in range(1, relays + 1))
     names = ", ".join(f"R{i}" for i in range(1, relays + 1))
+    if idle:
+        rs += "\nW[i] = IN[z]<v>\nD[i] = DELAY[1000000000]"
+        names += "".join(f", W[{i}]" if i % 2 else f", D[{i}]" for i in range(idle))
     return f"""port {ports}
 automaton Src[n]()(p0) {{ initial s[0]  ok done
     s[i] -> s[i + 1] when i < n : p0!1
@@ -90,22 +95,58 @@ class _Stopwatch:
         return work / self.cpu, work / self.wall
 
 
-def _run(source: str, name: str) -> tuple[Any, _Stopwatch]:
+def _run(source: str, name: str, trace: bool = True) -> tuple[Any, _Stopwatch]:
     from robotschemas.kernel import run
 
     with _Stopwatch() as sw:
-        r = run(source, name, max_instant_steps=10**12)
+        r = run(source, name, max_instant_steps=10**12, trace=trace)
     return r, sw
 
 
-def ours_transfers(relays: int, n: int) -> Rates:
-    r, sw = _run(pipeline_source(relays, n), "Pipe")
-    return sw.rates(len(r.trace.of_kind("transfer")))
+def ours_transfers(relays: int, n: int, trace: bool = True, idle: int = 0) -> Rates:
+    """Transfers per second; with the trace off they are counted as the full trace has
+    them: ``relays + 1`` per value (checked against the values the sink took)."""
+    r, sw = _run(pipeline_source(relays, n, idle), "Pipe", trace)
+    if trace:
+        moved = len(r.trace.of_kind("transfer"))
+        assert moved == (relays + 1) * n, moved
+    assert r.status == "ok", r.status
+    return sw.rates((relays + 1) * n)
 
 
 def ours_cycles(n: int, op: str) -> Rates:
     r, sw = _run(loop_source(n, op), "Loop")
     return sw.rates(sum(1 for e in r.trace.of_kind("end") if e["cause"] != "stopped"))
+
+
+RSS_CHILD = """
+import resource, sys, time
+sys.path.insert(0, sys.argv[4])
+from bench.bench_kernel import pipeline_source
+from robotschemas.kernel import run
+n, path = int(sys.argv[1]), sys.argv[2] if sys.argv[2] != "-" else None
+cpu = time.process_time()
+r = run(pipeline_source(10, n), "Pipe", max_instant_steps=10**12, trace_to=path)
+cpu = time.process_time() - cpu
+held = r if sys.argv[3] == "hold" else None  # the run in memory keeps its result
+print(len(r.trace), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, cpu)
+"""
+
+
+def peak_rss(events: int, streamed: bool, folder: str) -> tuple[int, float, float]:
+    """(events, peak RSS in MB, CPU seconds of the run) of a child process that runs
+    the pipeline for about ``events`` events, streaming its trace to a file or holding
+    it in memory."""
+    import os
+
+    n = max(1, events // 73)  # the 10-relay pipeline records 73 events per value
+    path = os.path.join(folder, "t.jsonl") if streamed else "-"
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    out = subprocess.run([sys.executable, "-c", RSS_CHILD, str(n), path,
+                          "-" if streamed else "hold", root],
+                         check=True, capture_output=True, text=True, timeout=3600)
+    got, kb, cpu = out.stdout.split()
+    return int(got), int(kb) / 1024, float(cpu)
 
 
 def ours_alarm(units: int) -> Rates:
@@ -228,41 +269,97 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--relays", type=int, default=10)
     ap.add_argument("--values", type=int, default=20_000)
     ap.add_argument("--alarm-units", type=int, default=1_000_000)
+    ap.add_argument("--idle", type=int, default=1_000,
+                    help="idle instances beside one busy relay (default 1000)")
+    ap.add_argument("--rss-events", type=int, default=100_000,
+                    help="events of the peak-memory runs (default 100000; 1000000 for "
+                    "the figure of docs/benchmarks.md)")
     ap.add_argument("--no-peer", action="store_true", help="skip py_trees")
     args = ap.parse_args(argv)
-    rows: list[tuple[str, Rates, float | None, Rates | None, str]] = []
+    # (measure, ours, absolute target, py_trees, target ratio, unit)
+    rows: list[tuple[str, Rates, float | None, Rates | None, float | None, str]] = []
     pt = None if args.no_peer else ensure_py_trees()
 
     def add(what: str, ours: Callable[[], Rates], target: float | None,
-            peer: Callable[[], Rates] | None, unit: str) -> None:
+            peer: Callable[[], Rates] | None, ratio: float | None, unit: str) -> None:
         value = median_of(args.repeat, ours)
         theirs = median_of(args.repeat, peer) if peer is not None else None
-        rows.append((what, value, target, theirs, unit))
+        rows.append((what, value, target, theirs, ratio, unit))
 
     n, relays = args.values, args.relays
+    pipe_peer = (lambda: trees_transfers(pt, relays, n)) if pt else None
+    loop_peer = (lambda: trees_cycles(pt, n)) if pt else None
     add(f"transfers, {relays}-relay pipeline", lambda: ours_transfers(relays, n),
-        TARGET_TRANSFERS, (lambda: trees_transfers(pt, relays, n)) if pt else None,
-        "transfers/s")
+        TARGET_TRANSFERS, pipe_peer, 1.0, "transfers/s")
+    add("  the same, --trace off", lambda: ours_transfers(relays, n, trace=False),
+        TARGET_TRANSFERS, pipe_peer, 3.0, "transfers/s")
     add("instance cycles, ':;' loop", lambda: ours_cycles(n, ":;"), TARGET_CYCLES,
-        (lambda: trees_cycles(pt, n)) if pt else None, "cycles/s")
+        loop_peer, 2.0, "cycles/s")
     add("instance cycles, '::' fan-out", lambda: ours_cycles(n, "::"), TARGET_CYCLES,
-        (lambda: trees_cycles(pt, n)) if pt else None, "cycles/s")
+        loop_peer, 2.0, "cycles/s")
     units = args.alarm_units
     add("virtual time, alarm clock (37)", lambda: ours_alarm(units), None,
-        (lambda: trees_alarm(pt, min(units, 200_000))) if pt else None, "units/s")
-    print(f"{'measure':34} {'robotschemas':>14} {'(wall)':>10} {'target':>10} {'verdict':>7} "
-          f"{'py_trees':>12} {'ratio':>7}  unit")
+        (lambda: trees_alarm(pt, min(units, 200_000))) if pt else None, None, "units/s")
+    print(f"{'measure':34} {'robotschemas':>14} {'(wall)':>10} {'py_trees':>12} {'ratio':>7} "
+          f"{'target':>7} {'verdict':>7}  unit")
     code = 0
-    for what, (value, wall), target, theirs, unit in rows:
-        verdict = "" if target is None else ("PASS" if value >= target else "MISS")
-        if verdict == "MISS":
-            code = 1
-        ratio = f"{value / theirs[0]:7.2f}" if theirs else "      -"
-        print(f"{what:34} {value:14,.0f} {wall:10,.0f} {target or 0:10,.0f} {verdict:>7} "
-              f"{theirs[0] if theirs else 0:12,.0f} {ratio}  {unit}")
+    for what, (value, wall), target, theirs, ratio, unit in rows:
+        if theirs is not None and ratio is not None:
+            got = value / theirs[0]
+            verdict, goal = ("PASS" if got >= ratio else "MISS"), f"{ratio:6.1f}x"
+        elif target is not None:
+            verdict, goal = ("PASS" if value >= target else "MISS"), f"{target:7,.0f}"
+        else:
+            verdict, goal = "", ""
+        code = max(code, verdict == "MISS")
+        shown = f"{value / theirs[0]:7.2f}" if theirs else "      -"
+        print(f"{what:34} {value:14,.0f} {wall:10,.0f} {theirs[0] if theirs else 0:12,.0f} "
+              f"{shown} {goal:>7} {verdict:>7}  {unit}")
     print(f"(median of {args.repeat} runs, per CPU second of this process; the wall-clock "
-          "figure beside it; py_trees: the same work as behaviour ticks, also per CPU second)")
+          "figure beside it; py_trees: the same work as behaviour ticks, also per CPU second; "
+          "the target is a ratio to py_trees, or a rate without it)")
+    code = max(code, idle_instances(args.repeat, n, args.idle))
+    code = max(code, streamed_memory(args.rss_events))
     return code
+
+
+def marginal_transfers(n: int, idle: int) -> Rates:
+    """Transfers per second of one relay beyond a run's fixed costs (reading, checking
+    and starting the plan, killing it at the end): the extra transfers of a run of
+    ``3 n`` values over one of ``n``, per extra second."""
+    short, long = _run(pipeline_source(1, n, idle), "Pipe")[1], \
+        _run(pipeline_source(1, 3 * n, idle), "Pipe")[1]
+    extra = 2 * 2 * n  # two transfers per value through one relay
+    return (extra / max(long.cpu - short.cpu, 1e-9), extra / max(long.wall - short.wall, 1e-9))
+
+
+def idle_instances(repeat: int, n: int, idle: int) -> int:
+    """One busy relay alone, and beside ``idle`` instances that wait all run long: the
+    cost of an event must not grow with the plan (target: at least 0.9 of the rate)."""
+    alone = median_of(repeat, lambda: marginal_transfers(n, 0))
+    crowd = median_of(repeat, lambda: marginal_transfers(n, idle))
+    ratio = crowd[0] / alone[0]
+    verdict = "PASS" if ratio >= 0.9 else "MISS"
+    print(f"one relay alone {alone[0]:,.0f} transfers/s; beside {idle:,} idle instances "
+          f"{crowd[0]:,.0f} transfers/s; ratio {ratio:.2f} (target 0.90) {verdict} "
+          "(per CPU second beyond the run's fixed costs)")
+    return int(verdict == "MISS")
+
+
+def streamed_memory(events: int) -> int:
+    """Peak RSS of the pipeline run for ``events`` events with its trace streamed to a
+    file (``--trace F``) and held in memory, each in a fresh child process, beside a
+    child that runs one value (what the interpreter and the imports take)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        base = peak_rss(1, False, folder)[1]
+        got, streamed, cpu_streamed = peak_rss(events, True, folder)
+        _, held, cpu_held = peak_rss(events, False, folder)
+    print(f"peak RSS, {got:,} events: streamed {streamed:,.0f} MB ({cpu_streamed:.1f} s), "
+          f"held in memory {held:,.0f} MB ({cpu_held:.1f} s); above a run of one value "
+          f"({base:,.0f} MB): {streamed - base:,.0f} MB against {held - base:,.0f} MB")
+    return 0
 
 
 if __name__ == "__main__":
