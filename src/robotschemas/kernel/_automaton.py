@@ -41,6 +41,9 @@ class AutoProgram:
         self.finals = {s: OK if kind == "ok" else ABORT for s, kind in table.finals.items()}
         self.trans = table.trans
         self.ticking = {s for s, ts in self.trans.items() if any(t.tick for t in ts)}
+        #: each state's port transitions and tick transitions, in the table's order
+        self.moves = {s: tuple(t for t in ts if not t.tick) for s, ts in self.trans.items()}
+        self.ticks = {s: tuple(t for t in ts if t.tick) for s, ts in self.trans.items()}
 
 
 _Outcome = tuple[str, tuple[Value, ...], list[tuple[int, Value]],
@@ -50,7 +53,7 @@ _Outcome = tuple[str, tuple[Value, ...], list[tuple[int, Value]],
 class AutoProc(Proc):
     """State: ``state`` name and ``args``, result values, parameter environment."""
 
-    __slots__ = ("args", "penv", "prog", "results", "state", "tick_due")
+    __slots__ = ("args", "envs", "penv", "prog", "results", "state", "tick_due")
 
     def start(self) -> None:
         bp = self.bp
@@ -58,6 +61,9 @@ class AutoProc(Proc):
         prog: AutoProgram = bp.auto
         self.prog = prog
         self.tick_due = 0
+        #: the environment of the current state for each parameter list of its
+        #: transitions (None: the list does not fit the state's arguments); read-only
+        self.envs: dict[tuple[str, ...], dict[str, Value] | None] = {}
         self.results: list[Value | None] = [None] * len(prog.results)
         self.state = ""
         self.args: tuple[Value, ...] = ()
@@ -91,6 +97,7 @@ class AutoProc(Proc):
 
     def _enter(self, name: str, args: tuple[Value, ...]) -> None:
         self.state, self.args = name, args
+        self.envs.clear()
         status = self.prog.finals.get(name)
         if status is not None:
             self.end(status, self._binds())
@@ -108,10 +115,17 @@ class AutoProc(Proc):
         k.poke(self)
 
     def _env(self, t: AutoTrans[Compiled]) -> dict[str, Value] | None:
-        if len(t.params) != len(self.args):
-            return None
-        env = dict(self.penv or {})
-        env.update(zip(t.params, self.args, strict=True))
+        """The parameters and the state's arguments under ``t``'s names (shared by the
+        transitions that use the same names: never changed in place)."""
+        params = t.params
+        envs = self.envs
+        if params in envs:
+            return envs[params]
+        env = None
+        if len(params) == len(self.args):
+            env = dict(self.penv or {})
+            env.update(zip(params, self.args, strict=True))
+        envs[params] = env
         return env
 
     def _try(self, t: AutoTrans[Compiled], ports: dict[str, Slot] | None) -> _Outcome | None:
@@ -122,6 +136,7 @@ class AutoProc(Proc):
             return None
         effects: list[tuple[str, Value | None]] = []
         sets: list[tuple[int, Value]] = []
+        own = False  # whether ``env`` is this try's own copy (a read binds a name)
         try:
             if t.guard is not None and t.guard(env) is not True:
                 return None
@@ -133,6 +148,8 @@ class AutoProc(Proc):
                     if lit is not None and lit(env) != v:
                         return None
                     if var is not None:
+                        if not own:
+                            env, own = dict(env), True
                         env[var] = v
                     effects.append((port, None))
                 for port, _ in t.writes:
@@ -170,8 +187,11 @@ class AutoProc(Proc):
         if self.status:
             return
         ports = self.ports
-        enabled = [o for t in self.prog.trans.get(self.state, ()) if not t.tick
-                   for o in (self._try(t, ports),) if o is not None]
+        enabled = []
+        for t in self.prog.moves.get(self.state, ()):
+            o = self._try(t, ports)
+            if o is not None:
+                enabled.append(o)
         if not enabled:
             return
         self._apply(enabled[0] if len(enabled) == 1 else self.cx.k.choose(enabled))
@@ -186,7 +206,7 @@ class AutoProc(Proc):
         self._apply(enabled[0] if len(enabled) == 1 else self.cx.k.choose(enabled))
 
     def _tick_outcomes(self) -> list[_Outcome]:
-        return [o for t in self.prog.trans.get(self.state, ()) if t.tick
+        return [o for t in self.prog.ticks.get(self.state, ())
                 for o in (self._try(t, None),) if o is not None]
 
     def _idle(self, outcomes: list[_Outcome]) -> bool:
