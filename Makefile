@@ -32,7 +32,6 @@ test: setup
 
 lint: setup
 	$(BIN)/ruff check src tests bench
-	$(BIN)/ruff format --check src tests bench || true
 	$(BIN)/mypy
 
 bench: setup
