@@ -117,14 +117,14 @@ def test_usage_errors(capsys: Capture) -> None:
     assert capsys.readouterr().out.startswith("rs ")
 
 
-def test_internal_errors_exit_3_without_traceback(here: Path, capsys: Capture,
+def test_internal_errors_exit_70_without_traceback(here: Path, capsys: Capture,
                                                   monkeypatch: pytest.MonkeyPatch) -> None:
     def broken(program: object) -> None:
         raise ValueError("boom")
 
     monkeypatch.setattr(syntax_cmds, "check_program", broken)
     name = write(here / "x.rs", "schema A\n")
-    assert main(["check", name]) == 3
+    assert main(["check", name]) == 70
     err = capsys.readouterr().err
     assert err.startswith("rs: internal error: ValueError: boom\n")
     assert "Traceback" not in err

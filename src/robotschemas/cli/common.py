@@ -27,8 +27,10 @@ if TYPE_CHECKING:  # imported where used: `rs --help` loads none of the front en
     from ..syntax.check import CheckResult
 
 __all__ = [
+    "INTERNAL_ERROR",
     "MAX_COUNT",
     "MAX_SHOWN",
+    "UNDECIDED",
     "CommandError",
     "Loaded",
     "add_importer_options",
@@ -49,6 +51,11 @@ __all__ = [
     "resolve",
     "whole",
 ]
+
+#: the exit code of an answer that was not reached (a bound, a timeout, undecided)
+UNDECIDED = 3
+#: the exit code of an internal error (EX_SOFTWARE of sysexits.h)
+INTERNAL_ERROR = 70
 
 #: at most this many diagnostics are printed; a count of the rest follows
 MAX_SHOWN = 100

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
-from .common import CommandError, emit_json, files_read, non_negative
+from .common import UNDECIDED, CommandError, emit_json, files_read, non_negative
 from .files import Outputs, reading
 from .semantics_cmds import add_exploration_options
 
@@ -27,8 +27,6 @@ if TYPE_CHECKING:
 
 __all__ = ["EQUIVALENCES", "METHOD_NAMES", "UNDECIDED", "read_aut_file", "register"]
 
-#: the exit code of an answer that was not reached
-UNDECIDED = 3
 EQUIVALENCES = ("strong", "branching", "trace")
 #: the methods of ``equivalence.METHODS``, written out so that ``rs`` starts without numpy
 #: (a test keeps the two the same)

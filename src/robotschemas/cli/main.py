@@ -1,8 +1,10 @@
 """The ``rs`` command: one entry point, one subcommand per job.
 
-Exit codes: 0 success (or "equal"), 1 a negative answer (``fmt --check`` would change
-the file, ``equal`` says not equal), 2 errors in the input or misuse of the command,
-3 an internal error (a bug: please report it).  No Python traceback reaches the user.
+Exit codes: 0 success (or "equal", "holds"), 1 a negative answer (``fmt --check`` would
+change the file, ``equal`` says not equal, ``verify`` finds a violation), 2 errors in the
+input or misuse of the command, 3 no answer reached (a bound or ``--timeout`` was hit, or
+``equal --algebraic`` could not decide), 130 interrupted, 70 an internal error (a bug: please
+report it; 70 is EX_SOFTWARE of sysexits.h).  No Python traceback reaches the user.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from typing import Any, NoReturn, Protocol
 
 from .. import __version__
 from ..errors import RSError
-from .common import CommandError
+from .common import INTERNAL_ERROR, CommandError
 from .files import FileError
 
 __all__ = ["COMMANDS", "build_parser", "main"]
@@ -146,7 +148,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"rs: internal error: {type(e).__name__}: {e}\n"
             "This is a bug in robotschemas; please report it with the input that caused it.\n"
         )
-        return 3
+        return INTERNAL_ERROR
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -14,6 +14,7 @@ from ..syntax.model import Model
 from ..syntax.parser import parse_program
 from ..syntax.printer import format_program
 from .common import (
+    INTERNAL_ERROR,
     CommandError,
     add_importer_options,
     emit_json,
@@ -88,7 +89,7 @@ def cmd_fmt(args: argparse.Namespace) -> int:
     text = format_program(program)
     if parse_program(text, name) != program:  # never write something that means else
         raise CommandError("rs: internal error: the formatter changed the program's meaning",
-                           3)
+                           INTERNAL_ERROR)
     if args.check:
         if text != source:
             sys.stderr.write(f"{name}: not in canonical form\n")
