@@ -129,7 +129,12 @@ cpu = time.process_time()
 r = run(pipeline_source(10, n), "Pipe", max_instant_steps=10**12, trace_to=path)
 cpu = time.process_time() - cpu
 held = r if sys.argv[3] == "hold" else None  # the run in memory keeps its result
-print(len(r.trace), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, cpu)
+try:  # this process image's own peak (ru_maxrss keeps the parent's across exec)
+    with open("/proc/self/status") as f:
+        kb = next(int(line.split()[1]) for line in f if line.startswith("VmHWM:"))
+except (OSError, StopIteration):
+    kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+print(len(r.trace), kb, cpu)
 """
 
 
@@ -336,8 +341,9 @@ def marginal_transfers(n: int, idle: int) -> Rates:
 def idle_instances(repeat: int, n: int, idle: int) -> int:
     """One busy relay alone, and beside ``idle`` instances that wait all run long: the
     cost of an event must not grow with the plan (target: at least 0.9 of the rate)."""
-    alone = median_of(repeat, lambda: marginal_transfers(n, 0))
-    crowd = median_of(repeat, lambda: marginal_transfers(n, idle))
+    runs = [(marginal_transfers(n, 0), marginal_transfers(n, idle)) for _ in range(repeat)]
+    alone = statistics.median(a[0] for a, _ in runs), 0.0  # alternated: the same load
+    crowd = statistics.median(c[0] for _, c in runs), 0.0
     ratio = crowd[0] / alone[0]
     verdict = "PASS" if ratio >= 0.9 else "MISS"
     print(f"one relay alone {alone[0]:,.0f} transfers/s; beside {idle:,} idle instances "
