@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from robotschemas.cli.main import main
 from robotschemas.errors import RSError
 from robotschemas.kernel import Trace, conforms, run
-from robotschemas.kernel._stream import CUT_SHORT
+from robotschemas.kernel._trace import CUT_SHORT
 from robotschemas.strategies import closed_terms
 from robotschemas.syntax import ast as A
 from robotschemas.syntax.printer import format_term

@@ -25,6 +25,7 @@ Examples
 >>> w.finish({"status": "ok"})
 >>> [line[:16] for line in out.getvalue().splitlines()][1:]
 ['{"kind":"input",', '{"kind":"stop","', '{"result":{"stat']
+>>> from ._trace import read_lines
 >>> header, events = read_lines(io.StringIO(out.getvalue()), "<mem>")
 >>> header["status"], [e["kind"] for e in events]
 ('ok', ['input', 'stop'])
@@ -33,22 +34,18 @@ Examples
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import IO, Any
 
 from ..errors import RSError
-from ._trace import FIELDS, FORMAT, VERSION, event_dict, unflatten
+from ._trace import FORMAT, LAYOUT, VERSION, event_dict, unflatten
 
-__all__ = ["CUT_SHORT", "FLUSH_SLOTS", "LAYOUT", "RESULT_FIELDS", "TraceWriter", "read_lines",
-           "streaming"]
+__all__ = ["FLUSH_SLOTS", "RESULT_FIELDS", "TraceWriter", "streaming"]
 
 #: slots of the kernel's flat record written out at once (about 10,000 events)
 FLUSH_SLOTS = 1 << 16
-#: the header's ``layout`` of a trace written as JSON lines
-LAYOUT = "lines"
-CUT_SHORT = "the trace has no result line (cut short)"
 #: the header fields known only when the run is over: the result line's
 RESULT_FIELDS = ("status", "reason", "time", "bindings", "waiting")
 
@@ -121,47 +118,3 @@ def streaming(path: str | Path | None, header: dict[str, Any]
             writer.error = writer.error or f"cannot write {path}: {e.strerror}"
     if writer.error is not None:
         raise RSError(writer.error)
-
-
-def read_lines(lines: Iterable[str], where: str) -> tuple[dict[str, Any],
-                                                          list[dict[str, Any]]]:
-    """The header (with the result line's fields) and the events of a trace in JSON
-    lines; a malformed line is an :class:`RSError` naming its line number."""
-    header: dict[str, Any] | None = None
-    events: list[dict[str, Any]] = []
-    result: dict[str, Any] | None = None
-    for number, line in enumerate(lines, 1):
-        if not line.strip():
-            continue
-        try:
-            obj = json.loads(line)
-        except json.JSONDecodeError as e:
-            raise RSError(f"cannot read {where}: line {number} is not JSON ({e.msg})") \
-                from None
-        if header is None:
-            if not isinstance(obj, dict) or obj.get("format") != FORMAT:
-                raise RSError(f"{where} is not a robotschemas trace (saved by rs run "
-                              "--trace)")
-            header = obj
-            continue
-        if result is not None:
-            raise RSError(f"{where}: line {number} comes after the result line")
-        if isinstance(obj, dict) and set(obj) == {"result"} and isinstance(obj["result"],
-                                                                         dict):
-            result = obj["result"]
-        elif isinstance(obj, dict) and obj.get("kind") in FIELDS \
-                and isinstance(obj.get("t"), int | float):
-            events.append(obj)
-        else:
-            raise RSError(f"{where}: line {number} is not an event")
-    if header is None:
-        raise RSError(f"cannot read {where}: the file is empty")
-    if header.get("version") != VERSION:
-        raise RSError(f"{where}: trace format version {header.get('version')} is not "
-                      f"supported (this is version {VERSION})")
-    header = {k: v for k, v in header.items() if k not in ("format", "version", "layout")}
-    if result is None:
-        last = events[-1]["t"] if events else 0.0
-        result = {"status": "running", "reason": CUT_SHORT, "time": last}
-    header.update((k, v) for k, v in result.items() if k != "events")
-    return header, events

@@ -37,11 +37,16 @@ from typing import Any
 
 from ..errors import RSError
 
-__all__ = ["FIELDS", "FORMAT", "MIN_WIDTH", "RECORDED_OUTPUTS", "VERSION", "WIDTH", "Trace",
-           "count_events", "event_dict", "label_of", "unflatten"]
+__all__ = ["CUT_SHORT", "FIELDS", "FORMAT", "LAYOUT", "MIN_WIDTH", "RECORDED_OUTPUTS", "VERSION",
+           "WIDTH", "Trace", "count_events", "event_dict", "label_of", "read_lines",
+           "unflatten"]
 
 FORMAT = "robotschemas-trace"
 VERSION = 1
+#: the header's ``layout`` of a trace written as JSON lines (``_stream``)
+LAYOUT = "lines"
+#: the reason of a trace in JSON lines without its result line
+CUT_SHORT = "the trace has no result line (cut short)"
 #: the header's ``recorded`` of a run whose trace was off (``run(..., trace=False)``):
 #: only input, output, error, note and stop events were kept
 RECORDED_OUTPUTS = "outputs"
@@ -202,8 +207,6 @@ class Trace:
         """Read a trace in either form, told apart by content: one JSON object with its
         ``events`` (:meth:`save`), or JSON lines (a header line whose ``layout`` is
         ``lines``, then one event per line, as ``rs run --trace`` streams them)."""
-        from ._stream import LAYOUT, read_lines
-
         where = str(path)
         try:
             with open(path, encoding="utf-8") as f:
@@ -228,3 +231,49 @@ class Trace:
         except OSError as e:
             raise RSError(f"cannot read {path}: {e.strerror}") from None
         return Trace.from_json(data, where)
+
+
+def read_lines(lines: Iterable[str], where: str) -> tuple[dict[str, Any],
+                                                          list[dict[str, Any]]]:
+    """The header (with the result line's fields) and the events of a trace in JSON
+    lines (written by ``_stream.TraceWriter``: a header line, one line per event, a
+    result line); a malformed line is an :class:`RSError` naming its line number.  A
+    file without its result line reads as a run still ``running`` (:data:`CUT_SHORT`)."""
+    header: dict[str, Any] | None = None
+    events: list[dict[str, Any]] = []
+    result: dict[str, Any] | None = None
+    for number, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            obj = json.loads(line)
+        except json.JSONDecodeError as e:
+            raise RSError(f"cannot read {where}: line {number} is not JSON ({e.msg})") \
+                from None
+        if header is None:
+            if not isinstance(obj, dict) or obj.get("format") != FORMAT:
+                raise RSError(f"{where} is not a robotschemas trace (saved by rs run "
+                              "--trace)")
+            header = obj
+            continue
+        if result is not None:
+            raise RSError(f"{where}: line {number} comes after the result line")
+        if isinstance(obj, dict) and set(obj) == {"result"} and isinstance(obj["result"],
+                                                                         dict):
+            result = obj["result"]
+        elif isinstance(obj, dict) and obj.get("kind") in FIELDS \
+                and isinstance(obj.get("t"), int | float):
+            events.append(obj)
+        else:
+            raise RSError(f"{where}: line {number} is not an event")
+    if header is None:
+        raise RSError(f"cannot read {where}: the file is empty")
+    if header.get("version") != VERSION:
+        raise RSError(f"{where}: trace format version {header.get('version')} is not "
+                      f"supported (this is version {VERSION})")
+    header = {k: v for k, v in header.items() if k not in ("format", "version", "layout")}
+    if result is None:
+        last = events[-1]["t"] if events else 0.0
+        result = {"status": "running", "reason": CUT_SHORT, "time": last}
+    header.update((k, v) for k, v in result.items() if k != "events")
+    return header, events
