@@ -90,6 +90,8 @@ def terminal_text(name: str, origin: str, first: bool, rnd: random.Random) -> st
         "STRING": lambda: rnd.choice(['"s"', '""', '"a\\"b"', '"two words"', '"\\n"']),
         "MUL_OP": lambda: rnd.choice("*/%"),
         "_NL": lambda: rnd.choice(["\n", "\n\n", "\r\n  "]),
+        "PROPERTY_TEXT": lambda: rnd.choice(["|= always p?1", "|=mu [true*]<true>true",
+                                             "|= eventually @ok", "|= (tau"]),
     }
     text = samples[name]()
     assert re.fullmatch(pattern.to_regexp(), text), (name, text)  # true to the grammar

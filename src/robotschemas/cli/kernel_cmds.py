@@ -50,6 +50,9 @@ def register(sub: Any) -> None:
     p.add_argument("--input", action="append", default=[], metavar="PORT=VALUE@TIME",
                    help="the environment writes VALUE to top-level input PORT at TIME "
                    "(repeatable)")
+    p.add_argument("--replay", metavar="F.json",
+                   help="take the environment's inputs from a trace, e.g. a "
+                   "counterexample of rs verify (with --input, both)")
     p.add_argument("--ran-mean", type=non_negative, default=1.0, metavar="T",
                    help="mean delay of RAN in time units (default 1)")
     p.add_argument("--max-events", type=at_least_one, default=2_000_000, metavar="N",
@@ -100,6 +103,12 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise CommandError("rs: error: give either a definition NAME or -e TERM")
     loaded = load(args.file, options=importer_options(args))
     schemas = _schemas(args.schemas)
+    inputs: list[Any] = list(args.input)
+    until = args.until
+    replayed = None
+    if args.replay:
+        replayed, extra, until = _replay(args, loaded)
+        inputs = extra + inputs
     live: Any = None
     if args.serve:
         live = _live_server(args, loaded)
@@ -109,8 +118,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         live = LiveView()
     try:
         result = run(loaded.program, args.name, term=args.expr, schemas=schemas,
-                     seed=args.seed, until=args.until, realtime=args.realtime,
-                     time_scale=args.time_scale, inputs=args.input,
+                     seed=args.seed, until=until, realtime=args.realtime,
+                     time_scale=args.time_scale, inputs=inputs,
                      ran_mean=args.ran_mean, max_events=args.max_events, file=loaded.path,
                      source=loaded.source, observer=live)
     except RSStaticError as e:
@@ -148,6 +157,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         emit_json(result.to_json())
     else:
         _print_run(args, result, wrote)
+        if replayed is not None:
+            sys.stdout.write(f"  {_follows(replayed, result.trace)}\n")
     if args.serve:
         from .view_cmds import linger
 
@@ -181,6 +192,51 @@ def _live_server(args: argparse.Namespace, loaded: Any) -> Any:
                      "opened)\n")
     sys.stderr.flush()
     return server
+
+
+def _replay(args: argparse.Namespace, loaded: Any) -> tuple[Any, list[Any], float | None]:
+    """The trace to replay, its inputs, and the time to stop at: ``--until``, or, for a
+    recorded run that did not end (a counterexample that cycles), one unit after its
+    last event."""
+    from ..kernel import Trace
+    from ..kernel.run import replay_inputs
+
+    trace = Trace.load(args.replay)
+    recorded = trace.header.get("definition")
+    if recorded not in (None, args.name):
+        sys.stderr.write(f"rs: warning: {args.replay} was recorded from '{recorded}', not "
+                         f"'{args.name or 'the term'}'\n")
+    digest = trace.header.get("source_sha256")
+    if digest and digest != hashlib.sha256(loaded.source.encode()).hexdigest():
+        sys.stderr.write(f"rs: warning: {args.file} has changed since {args.replay} was "
+                         "recorded (its SHA-256 differs from the trace's source_sha256)\n")
+    until = args.until
+    if until is None and trace.header.get("status") == "running":
+        until = float(trace.header.get("time") or 0) + 1
+    return trace, replay_inputs(trace), until
+
+
+def _follows(recorded: Any, trace: Any) -> str:
+    """Whether the run shows the observable labels of the replayed trace, in order."""
+    from ..kernel.conform import trace_labels
+
+    want = [s.label for s in trace_labels(recorded)[0]]
+    got = [s.label for s in trace_labels(trace)[0]]
+    n = len(want)
+    for i, (a, b) in enumerate(zip(want, got, strict=False)):
+        if a != b:
+            return (f"replay: the run departs from {_what(recorded)} at observable "
+                    f"step {i + 1} of {n} ({b} instead of {a}: the kernel chose another "
+                    "of the plan's behaviours)")
+    if len(got) < n:
+        return (f"replay: the run shows {len(got)} of the {n} observable steps of "
+                f"{_what(recorded)}, then stops")
+    return f"replay: the run shows the {n} observable steps of {_what(recorded)}"
+
+
+def _what(trace: Any) -> str:
+    cex = trace.header.get("counterexample")
+    return "the counterexample" if isinstance(cex, dict) else "the recorded run"
 
 
 def _print_run(args: argparse.Namespace, r: Any, wrote: list[str]) -> None:

@@ -29,7 +29,7 @@ from ._plan import compile_plan
 from ._trace import Trace
 from .api import SchemaSet, load_schemas
 
-__all__ = ["RunResult", "parse_input", "run", "run_file"]
+__all__ = ["RunResult", "parse_input", "replay_inputs", "run", "run_file"]
 
 Schemas = SchemaSet | str | Path | ModuleType | Iterable[object] | None
 
@@ -113,6 +113,25 @@ def parse_input(text: str, constants: Mapping[str, Value] | None = None
     except RSError as e:
         raise RSError(f"bad input {text!r}: {e}") from None
     return port, value, t
+
+
+def replay_inputs(trace: Trace) -> list[tuple[str, Value, float]]:
+    """The environment's writes recorded in ``trace`` (its ``input`` events, each at its
+    time), as the scripted ``inputs`` of :func:`run`: ``rs run --replay F.json``.
+
+    >>> t = Trace({}, events=[{"kind": "input", "t": 2, "port": "a", "value": 1},
+    ...                       {"kind": "output", "t": 2, "port": "b", "value": 1}])
+    >>> replay_inputs(t)
+    [('a', 1, 2.0)]
+    """
+    out: list[tuple[str, Value, float]] = []
+    for e in trace.events():
+        if e["kind"] == "input":
+            port, value = e.get("port"), e.get("value")
+            if not isinstance(port, str) or not isinstance(value, int | float | str | bool):
+                raise RSError(f"malformed input event in the trace: {e}")
+            out.append((port, value, float(e["t"])))
+    return out
 
 
 def run(program: str | A.Program, name: str | None = None, *, term: str | None = None,

@@ -4,7 +4,12 @@ A state of the LTS is ``(process state, external slots)``.  Its transitions are 
 process's steps (``tau``, visible transfers ``c.v``), the environment's moves (``p?v``
 writes an empty external input slot, ``q!v`` reads a full external output slot) and, in
 timed mode, ``tick`` when no urgent internal step is enabled (maximal progress).  Ended
-states (ok or abort) have no transitions.
+states (ok or abort) have no transitions but the environment's reads of what is left
+in their output slots.
+
+:func:`successors` gives that LTS on the fly: the initial state and a function from a
+state to its moves.  :func:`explore` (breadth-first, the whole LTS) and the property
+checker of ``robotschemas.verify`` both use it.
 
 Bounds: ``max_states`` caps the number of states and ``max_live`` the number of live
 schema instances in one state; reaching either makes the result *incomplete*, and every
@@ -37,9 +42,11 @@ from .core import ENDED, LAZY, TAU, Ctx, Node, State
 from .lts import ABORT, LTS, OK, RUNNING, TICK
 from .sequential import ZeroTimeLoop
 
-__all__ = ["CREATING", "DEEP", "Exploration", "explore"]
+__all__ = ["CREATING", "DEEP", "Exploration", "Successors", "Unexpandable", "describe_root",
+           "explore", "root_status", "successors"]
 
 RootState = tuple[State, tuple[Value | None, ...]]
+Move = tuple[str, RootState]
 DEEP = "a state is nested too deeply to expand (an unbounded recursion)"
 
 
@@ -51,6 +58,128 @@ class _Creating:
 #: marks the pseudo-state of a process created in one of several ways
 CREATING = _Creating()
 Progress = Callable[[int, int, int], None]  # states, transitions, frontier
+
+
+class Unexpandable(Exception):  # a signal between two drivers, not an error
+    """A state that a bound keeps from being expanded (``reason`` says which)."""
+
+    def __init__(self, reason: str) -> None:
+        super().__init__(reason)
+        self.reason = reason
+
+
+@dataclass(frozen=True)
+class Successors:
+    """The LTS of one compiled term, on the fly.
+
+    ``moves(state)`` lists ``(label, target)`` for every transition of ``state``; it
+    raises :class:`Unexpandable` when a bound (live instances, nesting) keeps the
+    state from being expanded, and :class:`~robotschemas.errors.RSRuntimeError` for a
+    zero-time loop.  ``ctx.problems`` collects the run-time errors met so far.
+    """
+
+    initial: RootState
+    moves: Callable[[RootState], list[Move]]
+    ports: tuple[str, ...]
+    ctx: Ctx
+
+
+def successors(node: Node, model: Model, *, timed: bool = True,
+               max_live: int | None = 1_000, compiler: Compiler | None = None) -> Successors:
+    """The initial state of ``node``'s LTS and its successor function (module doc)."""
+    ctx = Ctx(timed=timed)
+    uses_exists = bool(compiler and compiler.uses_exists)
+    ins, outs = node.ins, node.outs
+    ports = ins + outs
+    nin = len(ins)
+    nports = len(ports)
+    domains = [tuple(model.domain(p)) for p in ins]
+    env = dict(compiler.base_env) if compiler else dict(model.enum_constants)
+    try:
+        firsts = node.start(env, ctx)
+    except ZeroTimeLoop as e:
+        raise RSRuntimeError(e.message) from None
+    empty: tuple[Value | None, ...] = (None,) * nports
+    # several ways to be created: a pseudo-state "being created" leads to each by tau
+    root: RootState = (firsts[0], empty) if len(firsts) == 1 else ((CREATING, tuple(
+        firsts)), empty)
+    writes = [list(zip(dom, [f"{p}?{format_value(v)}" for v in dom], strict=True))
+              for p, dom in zip(ins, domains, strict=True)]
+    port_index = {p: i for i, p in enumerate(ports)}
+    read_labels: dict[tuple[int, Value], str] = {}
+
+    def read_label(j: int, v: Value) -> str:
+        text = read_labels.get((j, v))
+        if text is None:
+            text = read_labels[(j, v)] = f"{ports[j]}!{format_value(v)}"
+        return text
+
+    check_live = max_live is not None and (compiler is None or compiler.may_grow)
+    live_limit = max_live if max_live is not None else 0
+
+    def moves(rs: RootState) -> list[Move]:
+        ts, slots = rs
+        head = ts[0]
+        out: list[Move] = []
+        push = out.append
+        if head is CREATING:
+            for f in ts[1]:
+                push((TAU, (f, slots)))
+            return out
+        if head is ENDED:
+            # an ended process takes no step, but what it wrote can still be read
+            for j in range(nin, nports):
+                v = slots[j]
+                if v is not None:
+                    ls = list(slots)
+                    ls[j] = None
+                    push((read_label(j, v), (ts, tuple(ls))))
+            return out
+        if check_live and head.live(ts) > live_limit:
+            raise Unexpandable(f"the live-instance bound ({max_live} instances) was "
+                               "reached")
+        view = {p: v for p, v in zip(ports, slots, strict=True) if v is not None}
+        if uses_exists:
+            alive: set[str] = set()
+            head.alive_schemas(ts, alive)
+            ctx.alive = [frozenset(alive)]
+        try:
+            steps = head.steps(ts, view, ctx)
+            urgent = False
+            for st in steps:
+                if st[3] != LAZY:
+                    urgent = True
+                    break
+            ticks = head.tick(ts, ctx) if timed and not urgent else ()
+        except ZeroTimeLoop as e:
+            raise RSRuntimeError(e.message) from None
+        except RecursionError:
+            raise Unexpandable(DEEP) from None
+        for label, ns, eff, _ in steps:
+            if eff:
+                ls = list(slots)
+                for p, v in eff:
+                    ls[port_index[p]] = v
+                push((label, (ns, tuple(ls))))
+            else:
+                push((label, (ns, slots)))
+        for i in range(nin):
+            if slots[i] is None:
+                for v, text in writes[i]:
+                    ls = list(slots)
+                    ls[i] = v
+                    push((text, (ts, tuple(ls))))
+        for j in range(nin, nports):
+            v = slots[j]
+            if v is not None:
+                ls = list(slots)
+                ls[j] = None
+                push((read_label(j, v), (ts, tuple(ls))))
+        for ns in ticks:
+            push((TICK, (ns, slots)))
+        return out
+
+    return Successors(root, moves, ports, ctx)
 
 
 @dataclass
@@ -68,16 +197,21 @@ class Exploration:
 
     def describe(self, state: int) -> str:
         """A readable description of LTS state ``state``."""
-        ts, slots = self.states[state]
-        if ts[0] is ENDED:
-            text = "ok" if ts[1] == OK else "abort"
-        elif ts[0] is CREATING:
-            text = "(being created)"
-        else:
-            text = ts[0].describe(ts)
-        full = [f"{p}={format_value(v)}" for p, v in zip(self.ports, slots, strict=True)
-                if v is not None]
-        return text + (f" | {' '.join(full)}" if full else "")
+        return describe_root(self.states[state], self.ports)
+
+
+def describe_root(rs: RootState, ports: tuple[str, ...]) -> str:
+    """A readable description of an LTS state: the process, then the full slots."""
+    ts, slots = rs
+    if ts[0] is ENDED:
+        text = "ok" if ts[1] == OK else "abort"
+    elif ts[0] is CREATING:
+        text = "(being created)"
+    else:
+        text = ts[0].describe(ts)
+    full = [f"{p}={format_value(v)}" for p, v in zip(ports, slots, strict=True)
+            if v is not None]
+    return text + (f" | {' '.join(full)}" if full else "")
 
 
 def explore(
@@ -103,24 +237,12 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
     if max_states < 1:
         raise ValueError("max_states must be at least 1")
     began = time.perf_counter()
-    ctx = Ctx(timed=timed)
-    uses_exists = bool(compiler and compiler.uses_exists)
-    ins, outs = node.ins, node.outs
-    ports = ins + outs
-    nin = len(ins)
-    domains = [tuple(model.domain(p)) for p in ins]
-    env = dict(compiler.base_env) if compiler else dict(model.enum_constants)
-    try:
-        firsts = node.start(env, ctx)
-    except ZeroTimeLoop as e:
-        raise RSRuntimeError(e.message) from None
-    empty: tuple[Value | None, ...] = (None,) * len(ports)
-    # several ways to be created: a pseudo-state "being created" leads to each by tau
-    root: RootState = (firsts[0], empty) if len(firsts) == 1 else ((CREATING, tuple(
-        firsts)), empty)
+    space = successors(node, model, timed=timed, max_live=max_live, compiler=compiler)
+    moves_of = space.moves
+    root = space.initial
     index: dict[RootState, int] = {root: 0}
     states: list[RootState] = [root]
-    status: list[int] = [_status(root[0])]
+    status: list[int] = [root_status(root)]
     labels: dict[str, int] = {}
     src: list[int] = []
     lab: list[int] = []
@@ -129,113 +251,35 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
     frontier: set[int] = set()  # states not expanded because a bound was reached
     complete = True
     reason: str | None = None
-    write_labels = [[f"{p}?{format_value(v)}" for v in dom] for p, dom in zip(ins, domains,
-                                                                             strict=True)]
-    port_index = {p: i for i, p in enumerate(ports)}
-    read_labels: dict[tuple[int, Value], str] = {}
-
-    def read_label(j: int, v: Value) -> str:
-        text = read_labels.get((j, v))
-        if text is None:
-            text = read_labels[(j, v)] = f"{ports[j]}!{format_value(v)}"
-        return text
-    check_live = max_live is not None and (compiler is None or compiler.may_grow)
-
-    def add(s: int, label: str, target: RootState) -> None:
-        nonlocal complete, reason
-        t = index.get(target)
-        if t is None:
-            if len(states) >= max_states:
-                complete = False
-                reason = f"the state bound ({max_states} states) was reached"
-                frontier.add(s)
-                return
-            t = len(states)
-            index[target] = t
-            states.append(target)
-            status.append(_status(target[0]))
-            queue.append(t)
-        a = labels.get(label)
-        if a is None:
-            a = labels[label] = len(labels)
-        src.append(s)
-        lab.append(a)
-        dst.append(t)
-
     count = 0
-
     index_get, labels_get = index.get, labels.get
     src_append, lab_append, dst_append = src.append, lab.append, dst.append
+    states_append, status_append, queue_append = states.append, status.append, queue.append
 
     def bfs() -> None:
         nonlocal complete, reason, count
         while queue:
             s = queue.popleft()
-            ts, slots = states[s]
-            if ts[0] is CREATING:
-                for f in ts[1]:
-                    add(s, TAU, (f, slots))
-                continue
-            if ts[0] is ENDED:
-                # an ended process takes no step, but what it wrote can still be read
-                for j in range(nin, len(ports)):
-                    v = slots[j]
-                    if v is not None:
-                        ls = list(slots)
-                        ls[j] = None
-                        add(s, read_label(j, v), (ts, tuple(ls)))
-                continue
-            if check_live and max_live is not None and ts[0].live(ts) > max_live:
-                complete = False
-                reason = f"the live-instance bound ({max_live} instances) was reached"
-                frontier.add(s)
-                continue
-            view = {p: v for p, v in zip(ports, slots, strict=True) if v is not None}
-            if uses_exists:
-                alive: set[str] = set()
-                ts[0].alive_schemas(ts, alive)
-                ctx.alive = [frozenset(alive)]
             try:
-                steps = ts[0].steps(ts, view, ctx)
-                urgency = max((st[3] for st in steps), default=LAZY)
-                ticks = ts[0].tick(ts, ctx) if timed and urgency == LAZY else []
-            except ZeroTimeLoop as e:
-                raise RSRuntimeError(e.message) from None
-            except RecursionError:
+                moves = moves_of(states[s])
+            except Unexpandable as e:
                 complete = False
-                reason = "a state is nested too deeply to expand (an unbounded recursion)"
+                reason = e.reason
                 frontier.add(s)
                 continue
-            moves: list[tuple[str, RootState]] = []
-            push = moves.append
-            for label, ns, eff, _ in steps:
-                if eff:
-                    ls = list(slots)
-                    for p, v in eff:
-                        ls[port_index[p]] = v
-                    push((label, (ns, tuple(ls))))
-                else:
-                    push((label, (ns, slots)))
-            for i in range(nin):
-                if slots[i] is None:
-                    for v, text in zip(domains[i], write_labels[i], strict=True):
-                        ls = list(slots)
-                        ls[i] = v
-                        push((text, (ts, tuple(ls))))
-            for j in range(nin, len(ports)):
-                v = slots[j]
-                if v is not None:
-                    ls = list(slots)
-                    ls[j] = None
-                    push((read_label(j, v), (ts, tuple(ls))))
-            for ns in ticks:
-                push((TICK, (ns, slots)))
-            # the common case of add(), inline: one call less per transition
             for label, target in moves:
                 t = index_get(target)
                 if t is None:
-                    add(s, label, target)
-                    continue
+                    if len(states) >= max_states:
+                        complete = False
+                        reason = f"the state bound ({max_states} states) was reached"
+                        frontier.add(s)
+                        continue
+                    t = len(states)
+                    index[target] = t
+                    states_append(target)
+                    status_append(root_status(target))
+                    queue_append(t)
                 a = labels_get(label)
                 if a is None:
                     a = labels[label] = len(labels)
@@ -275,12 +319,14 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
         dst=np.asarray(dst, dtype=np.int64),
         complete=complete,
     )
-    problems = list(ctx.problems.items())
-    return Exploration(lts, complete, reason, problems, states, ports,
+    problems = list(space.ctx.problems.items())
+    return Exploration(lts, complete, reason, problems, states, space.ports,
                        time.perf_counter() - began, frontier)
 
 
-def _status(ts: State) -> int:
+def root_status(rs: RootState) -> int:
+    """RUNNING, OK or ABORT: the status of an LTS state."""
+    ts = rs[0]
     if ts[0] is ENDED:
         return OK if ts[1] == OK else ABORT
     return RUNNING

@@ -207,6 +207,23 @@ class Builder:
         head, _, body = children
         return A.Definition(head, body, True, span=self._span(children))
 
+    # -- properties
+    def property_decl(self, children: list[Any]) -> A.PropertyDecl:
+        _, name, _, plan, text = children
+        raw = str(text)
+        logic = "ltl"
+        body = raw[2:]
+        if body.startswith("mu") and (len(body) == 2 or body[2] in " \t[<(!"):
+            logic, body = "mu", body[2:]
+        lead = len(raw) - len(body) + (len(body) - len(body.lstrip()))
+        formula = body.strip()
+        line = text.line or 0
+        col = (text.column or 0) + lead
+        return A.PropertyDecl(str(name), str(plan), formula, logic,
+                              span=self._span(children),
+                              formula_span=Span(self.file, line, col, line,
+                                                col + max(len(formula), 1)))
+
     # -- automata
     def automaton_decl(self, children: list[Any]) -> A.AutomatonDecl:
         nodes = _nodes(children)

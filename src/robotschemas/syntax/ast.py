@@ -11,7 +11,8 @@ Expression nodes
     :class:`Num`, :class:`Str`, :class:`Bool`, :class:`Var`, :class:`Unary`,
     :class:`BinOp`, :class:`Call`.
 Statements
-    :class:`PortDecl`, :class:`SchemaDecl`, :class:`Definition`, :class:`AutomatonDecl`.
+    :class:`PortDecl`, :class:`SchemaDecl`, :class:`Definition`, :class:`AutomatonDecl`,
+    :class:`PropertyDecl`.
 
 Examples
 --------
@@ -61,6 +62,7 @@ __all__ = [
     "PortSpec",
     "Primitive",
     "Program",
+    "PropertyDecl",
     "RangeDomain",
     "ReadAction",
     "ResultSpec",
@@ -494,7 +496,22 @@ class AutomatonDecl:
     span: Span = _span()
 
 
-Statement = PortDecl | SchemaDecl | Definition | AutomatonDecl
+@dataclass(frozen=True)
+class PropertyDecl:
+    """``property Name = Plan |= formula``: a requirement on definition ``Plan``, in
+    LTL (``logic="ltl"``) or, written ``|=mu``, in the mu-calculus (``"mu"``).  The
+    formula is kept as text (the property language is ``verify/grammar.lark``);
+    ``formula_span`` says where it starts."""
+
+    name: str
+    plan: str
+    formula: str
+    logic: str = "ltl"
+    span: Span = _span()
+    formula_span: Span = _span()
+
+
+Statement = PortDecl | SchemaDecl | Definition | AutomatonDecl | PropertyDecl
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,7 @@ from .automaton_check import check_automaton
 from .guards import check_guarded
 from .interface import concurrent_parts, is_concurrent, term_interface
 from .model import Model, SchemaInfo, build_model
+from .property_check import check_properties
 
 __all__ = ["CheckResult", "bound_names", "check_program"]
 
@@ -86,6 +87,8 @@ def _check(program: A.Program) -> CheckResult:
             if info is not None and info.statement is stmt:
                 diags.extend(check_automaton(stmt, model))
     diags.extend(check_guarded(model))
+    if any(isinstance(s, A.PropertyDecl) for s in program.statements):
+        diags.extend(check_properties(program, model))
     diags.sort(key=lambda d: (d.span.line, d.span.col))
     return CheckResult(model, _dedupe(diags))
 

@@ -88,6 +88,8 @@ def build_model(program: A.Program) -> tuple[Model, list[Diagnostic]]:
         if isinstance(stmt, A.PortDecl):
             _declare_ports(model, stmt, diags)
             continue
+        if isinstance(stmt, A.PropertyDecl):  # checked by syntax.check
+            continue
         head = stmt.head
         if head.name in A.PRIMITIVES:
             diags.append(Diagnostic(

@@ -42,7 +42,7 @@ _CONTINUE_AFTER = {
     "BITRANS", "TRANS", "SEMI", "COLON", "DCOLON", "COLONSEMI", "COMMA", "EQUALS", "EQEQ",
     "RESTRICT", "ARROW", "PLUS", "MINUS", "MUL_OP", "POW", "AND", "OR", "NOT", "AS",
     "CONNECT", "EXPOSE", "LE", "GE", "NE", "DOT", "DOTDOT", "ASSIGN", "QMARK", "BANG",
-    "PORT", "SCHEMA", "AUTOMATON",
+    "PORT", "SCHEMA", "AUTOMATON", "PROPERTY",
 }
 #: a line that starts with one of these continues the previous line
 _CONTINUE_BEFORE = {"BITRANS", "TRANS", "SEMI", "COLON", "DCOLON", "COLONSEMI", "CONNECT",
@@ -60,7 +60,8 @@ _FRIENDLY = {
     "DOTDOT": "'..'", "ASSIGN": "':='", "QMARK": "'?'", "BANG": "'!'", "PORT": "'port'",
     "SCHEMA": "'schema'", "AUTOMATON": "'automaton'", "AS": "'as'",
     "CONNECT": "'connect'", "EXPOSE": "'expose'", "AND": "'and'", "OR": "'or'",
-    "NOT": "'not'",
+    "NOT": "'not'", "PROPERTY_TEXT": "'|=' and a formula",
+    "PROPERTY": "'property'",
 }
 
 

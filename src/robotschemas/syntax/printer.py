@@ -33,7 +33,8 @@ __all__ = [
 ]
 
 RESERVED_WORDS = frozenset(
-    {"port", "schema", "automaton", "connect", "expose", "as", "and", "or", "not"}
+    {"port", "schema", "automaton", "property", "connect", "expose", "as", "and", "or",
+     "not"}
 )
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
@@ -258,6 +259,9 @@ def format_statement(s: A.Statement) -> str:
     if isinstance(s, A.AutomatonDecl):
         body = "".join(f"    {_format_auto_item(i)}\n" for i in s.items)
         return f"automaton {_format_head(s.head)} {{\n{body}}}"
+    if isinstance(s, A.PropertyDecl):
+        sat = "|=mu" if s.logic == "mu" else "|="
+        return f"property {s.name} = {s.plan} {sat} {s.formula}".rstrip()
     raise TypeError(f"not a statement: {s!r}")
 
 

@@ -1,0 +1,409 @@
+"""From a parsed LTL property to the formula the checker works with.
+
+Three steps, each documented in docs/properties.md:
+
+1. patterns are expanded (:mod:`.patterns`);
+2. value variables are bound at their trigger (:func:`bind_variables`): in the
+   smallest subformula ``G`` that contains every use of ``x``, the first use (an action
+   atom such as ``grasp?x`` at ``G``'s own position) says which value ``x`` has, so
+   ``G`` becomes ``(grasp?v1 and G[v1]) or ... or (not grasp?_ and G[none])`` over the
+   port's domain, where ``G[none]`` has every atom that uses ``x`` false;
+3. the formula goes to negation normal form over a hash-consed table
+   (:class:`Core`), with ``next``, ``until`` (U) and ``release`` (R) as the only
+   temporal operators.  Time bounds unfold into ticks:
+
+   * ``eventually[<=N] F``: F holds before more than N ticks have passed, and the run
+     does not end (or get stuck for good) before;
+   * ``always[<=N] F``: F holds at every position before more than N ticks have passed;
+   * ``F until[<=N] G``: G holds before more than N ticks, F until then.
+
+   A run that stops ticking but goes on for ever (a zero-time cycle) satisfies the
+   bounded ``eventually`` and ``until`` vacuously, which is why ``rs verify`` reports
+   such cycles.
+
+An *atom* is a state atom (``@ok``, ``@abort``, ``@end``, ``@stuck``) or an action atom
+matching the label of the step taken from the position (``p?1``, the prefix ``p?`` for
+``p?_``, ``tau``, ``tick``, ``any``).  The step that continues a run which has ended
+matches no action atom, not even ``any``.
+
+Examples
+--------
+>>> from .parse import parse_ltl
+>>> c = Core()
+>>> f = c.translate(parse_ltl("always (a?_ -> eventually b!_)"))
+>>> c.show(f)
+'(false R ((true U b!) | !a?))'
+>>> c.is_safety(f), c.is_safety(c.translate(parse_ltl("always[<=2] not @end")))
+(False, True)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator, Mapping
+
+from ..errors import RSSyntaxError, Span
+from ..expressions import Value, format_value
+from . import formula as F
+from .patterns import expand
+
+__all__ = ["ACTION_WORDS", "FORMULA", "STATE_ATOMS", "Core", "bind_variables", "label_value"]
+
+#: where a formula given by itself (not in a file) starts
+FORMULA = Span("<formula>", 1, 1, 1, 2)
+
+STATE_ATOMS = ("@ok", "@abort", "@end", "@stuck")
+ACTION_WORDS = ("tau", "tick", "any")
+
+Node = tuple[object, ...]  # ("T",) ("F",) ("L", atom, positive) ("&"|"|"|"U"|"R", a, b) ("X", a)
+
+
+def label_value(text: str, constants: Mapping[str, Value]) -> Value | None:
+    """The value written after a label's ``?``, ``!`` or ``.``: a number, a string in
+    quotes, ``true``/``false``, or an enum constant; None for anything else (``_`` or a
+    value variable).
+
+    >>> label_value("3", {}), label_value('"dark blue"', {}), label_value("red", {"red": "red"})
+    (3, 'dark blue', 'red')
+    >>> label_value("x", {}) is None
+    True
+    """
+    if text.startswith('"'):
+        body = text[1:-1]
+        return body.replace('\\"', '"').replace("\\\\", "\\")
+    if text in ("true", "false"):
+        return text == "true"
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        pass
+    return constants.get(text)
+
+
+def _is_variable(value_text: str, constants: Mapping[str, Value]) -> bool:
+    return value_text != "_" and label_value(value_text, constants) is None
+
+
+# ------------------------------------------------------------------ variables
+
+def _vars(f: F.Formula, constants: Mapping[str, Value]) -> set[str]:
+    if isinstance(f, F.Atom):
+        if f.kind == "label":
+            value = F.split_label(f.text)[2]
+            return {value} if _is_variable(value, constants) else set()
+        return set()
+    if isinstance(f, F.Unary):
+        return _vars(f.arg, constants)
+    assert isinstance(f, F.Binary)
+    return _vars(f.left, constants) | _vars(f.right, constants)
+
+
+def _atoms(f: F.Formula, temporal: bool = False) -> Iterator[tuple[F.Atom, bool]]:
+    """The atoms of ``f`` left to right, each with whether a temporal operator of ``f``
+    lies above it."""
+    if isinstance(f, F.Atom):
+        yield f, temporal
+    elif isinstance(f, F.Unary):
+        yield from _atoms(f.arg, temporal or f.op != "not")
+    elif isinstance(f, F.Binary):
+        t = temporal or f.op in ("until", "unless", "release")
+        yield from _atoms(f.left, t)
+        yield from _atoms(f.right, t)
+
+
+def _literal(v: Value) -> str:
+    return f'"{v}"' if isinstance(v, str) else format_value(v)
+
+
+def _substitute(f: F.Formula, var: str, value: Value | None,
+                constants: Mapping[str, Value]) -> F.Formula:
+    if isinstance(f, F.Atom):
+        if f.kind != "label":
+            return f
+        port, sep, text = F.split_label(f.text)
+        if text != var:
+            return f
+        if value is None:
+            return F.Atom("word", "false", col=f.col)
+        return F.Atom("label", f"{port}{sep}{_literal(value)}", col=f.col)
+    if isinstance(f, F.Unary):
+        return F.Unary(f.op, _substitute(f.arg, var, value, constants), f.bound, col=f.col)
+    assert isinstance(f, F.Binary)
+    return F.Binary(f.op, _substitute(f.left, var, value, constants),
+                    _substitute(f.right, var, value, constants), f.bound, col=f.col)
+
+
+def bind_variables(f: F.Formula, constants: Mapping[str, Value],
+                   domain: Callable[[str], tuple[Value, ...]],
+                   where: Span = FORMULA) -> F.Formula:
+    """``f`` (patterns expanded) with every value variable bound at its trigger (module
+    doc); ``domain(port)`` gives the values a variable read on ``port`` can take."""
+    names = sorted(_vars(f, constants))
+    for name in names:
+        f = _bind(f, name, constants, domain, where)
+    return f
+
+
+def _bind(f: F.Formula, var: str, constants: Mapping[str, Value],
+          domain: Callable[[str], tuple[Value, ...]], where: Span) -> F.Formula:
+    if var not in _vars(f, constants):
+        return f
+    if isinstance(f, F.Unary):
+        return F.Unary(f.op, _bind(f.arg, var, constants, domain, where), f.bound,
+                       col=f.col)
+    if isinstance(f, F.Binary):
+        in_left = var in _vars(f.left, constants)
+        in_right = var in _vars(f.right, constants)
+        if in_left != in_right:
+            left = _bind(f.left, var, constants, domain, where) if in_left else f.left
+            right = _bind(f.right, var, constants, domain, where) if in_right else f.right
+            return F.Binary(f.op, left, right, f.bound, col=f.col)
+    # f is the smallest subformula that holds every use of var
+    trigger = next((a, t) for a, t in _atoms(f) if a.kind == "label" and
+                   F.split_label(a.text)[2] == var)
+    atom, temporal = trigger
+    if temporal:
+        raise RSSyntaxError(
+            f"the value variable '{var}' is first used under a temporal operator; bind "
+            f"it where the subformula that uses it starts, e.g. always (grasp?{var} -> "
+            f"eventually release!{var})",
+            Span(where.file, where.line, where.col + atom.col - 1, where.line,
+                 where.col + atom.col - 1 + len(atom.text)))
+    port, sep, _ = F.split_label(atom.text)
+    values = domain(port.rpartition(".")[2])
+    out: F.Formula = F.Binary("and", F.Unary("not", F.Atom("label", f"{port}{sep}_")),
+                              _substitute(f, var, None, constants))
+    for v in reversed(values):
+        case = F.Binary("and", F.Atom("label", f"{port}{sep}{_literal(v)}"),
+                        _substitute(f, var, v, constants))
+        out = F.Binary("or", case, out)
+    return out
+
+
+# ------------------------------------------------------------------ the table
+
+class Core:
+    """Formulas in negation normal form, hash-consed: a formula is an ``int``.
+
+    ``atoms`` lists the atoms in order of first use: ``("state", "@ok")``,
+    ``("label", "p?1")``, ``("prefix", "p?")``, ``("word", "tau")``...
+    """
+
+    def __init__(self, constants: Mapping[str, Value] | None = None,
+                 domain: Callable[[str], tuple[Value, ...]] | None = None) -> None:
+        self.nodes: list[Node] = []
+        self._index: dict[Node, int] = {}
+        self._neg: dict[int, int] = {}
+        self.atoms: list[tuple[str, str]] = []
+        self._atom_ids: dict[tuple[str, str], int] = {}
+        self.constants: Mapping[str, Value] = constants or {}
+        self.domain = domain or (lambda port: (0, 1))
+        self.true = self._make(("T",))
+        self.false = self._make(("F",))
+        self._bounded: dict[tuple[str, int, int, int], int] = {}
+
+    # ----------------------------------------------------------- building
+    def _make(self, node: Node) -> int:
+        found = self._index.get(node)
+        if found is None:
+            found = self._index[node] = len(self.nodes)
+            self.nodes.append(node)
+        return found
+
+    def atom(self, kind: str, text: str) -> int:
+        key = (kind, text)
+        found = self._atom_ids.get(key)
+        if found is None:
+            found = self._atom_ids[key] = len(self.atoms)
+            self.atoms.append(key)
+        return found
+
+    def lit(self, atom: int, positive: bool = True) -> int:
+        return self._make(("L", atom, positive))
+
+    def conj(self, a: int, b: int) -> int:
+        if a == self.false or b == self.false:
+            return self.false
+        if a == self.true or a == b:
+            return b
+        if b == self.true:
+            return a
+        if self.neg(a) == b:
+            return self.false
+        return self._make(("&", min(a, b), max(a, b)))
+
+    def disj(self, a: int, b: int) -> int:
+        if a == self.true or b == self.true:
+            return self.true
+        if a == self.false or a == b:
+            return b
+        if b == self.false:
+            return a
+        if self.neg(a) == b:
+            return self.true
+        return self._make(("|", min(a, b), max(a, b)))
+
+    def next(self, a: int) -> int:
+        if a in (self.true, self.false):
+            return a
+        return self._make(("X", a))
+
+    def until(self, a: int, b: int) -> int:
+        if b in (self.true, self.false) or a == self.false or a == b:
+            return b
+        return self._make(("U", a, b))
+
+    def release(self, a: int, b: int) -> int:
+        if b in (self.true, self.false) or a == self.true or a == b:
+            return b
+        return self._make(("R", a, b))
+
+    def unless(self, a: int, b: int) -> int:
+        """``a unless b`` (weak until) is ``b R (a or b)``."""
+        return self.release(b, self.disj(a, b))
+
+    def neg(self, f: int) -> int:
+        """The negation of ``f``, in negation normal form."""
+        found = self._neg.get(f)
+        if found is not None:
+            return found
+        node = self.nodes[f]
+        op = node[0]
+        if op == "T":
+            out = self.false
+        elif op == "F":
+            out = self.true
+        elif op == "L":
+            out = self._make(("L", node[1], not node[2]))
+        elif op == "X":
+            out = self._make(("X", self.neg(int(node[1]))))  # type: ignore[call-overload]
+        else:
+            a = self.neg(int(node[1]))  # type: ignore[call-overload]
+            b = self.neg(int(node[2]))  # type: ignore[call-overload]
+            dual = {"&": "|", "|": "&", "U": "R", "R": "U"}[str(op)]
+            out = self._make((dual, min(a, b), max(a, b)) if dual in "&|" else (dual, a, b))
+        self._neg[f] = out
+        self._neg[out] = f
+        return out
+
+    # ---------------------------------------------------------- questions
+    def is_safety(self, f: int) -> bool:
+        """Whether every violation of ``f`` is finite: ``f`` has no U (syntactically)."""
+        seen: set[int] = set()
+        todo = [f]
+        while todo:
+            g = todo.pop()
+            if g in seen:
+                continue
+            seen.add(g)
+            node = self.nodes[g]
+            if node[0] == "U":
+                return False
+            if node[0] in ("&", "|", "R"):
+                todo += [int(node[1]), int(node[2])]  # type: ignore[call-overload]
+            elif node[0] == "X":
+                todo.append(int(node[1]))  # type: ignore[call-overload]
+        return True
+
+    def show(self, f: int) -> str:
+        """A compact text of ``f`` (for tests and debugging)."""
+        node = self.nodes[f]
+        op = node[0]
+        if op == "T":
+            return "true"
+        if op == "F":
+            return "false"
+        if op == "L":
+            text = self.atoms[int(node[1])][1]  # type: ignore[call-overload]
+            return text if node[2] else "!" + text
+        if op == "X":
+            return f"X {self.show(int(node[1]))}"  # type: ignore[call-overload]
+        a = self.show(int(node[1]))  # type: ignore[call-overload]
+        b = self.show(int(node[2]))  # type: ignore[call-overload]
+        return f"({a} {op} {b})"
+
+    # -------------------------------------------------------- translation
+    def translate(self, f: F.Formula, where: Span = FORMULA) -> int:
+        """The NNF of property ``f`` (patterns expanded, variables bound)."""
+        g = bind_variables(expand(f), self.constants, self.domain, where)
+        return self._core(g, where)
+
+    def _core(self, f: F.Formula, where: Span) -> int:
+        if isinstance(f, F.Atom):
+            return self._atom(f, where)
+        if isinstance(f, F.Unary):
+            a = self._core(f.arg, where)
+            if f.op == "not":
+                return self.neg(a)
+            if f.op == "next":
+                return self.next(a)
+            if f.op == "never":
+                return self.release(self.false, self.neg(a))
+            if f.op == "always":
+                return self.release(self.false, a) if f.bound is None else \
+                    self._bounded_op("always", a, self.true, f.bound)
+            return self.until(self.true, a) if f.bound is None else \
+                self._bounded_op("eventually", self.true, a, f.bound)
+        assert isinstance(f, F.Binary)
+        a, b = self._core(f.left, where), self._core(f.right, where)
+        if f.op == "and":
+            return self.conj(a, b)
+        if f.op == "or":
+            return self.disj(a, b)
+        if f.op == "->":
+            return self.disj(self.neg(a), b)
+        if f.op == "<->":
+            return self.disj(self.conj(a, b), self.conj(self.neg(a), self.neg(b)))
+        if f.op == "until":
+            return self.until(a, b) if f.bound is None else \
+                self._bounded_op("until", a, b, f.bound)
+        if f.op == "unless":
+            return self.unless(a, b)
+        return self.release(a, b)
+
+    def _atom(self, f: F.Atom, where: Span) -> int:
+        if f.kind == "state":
+            return self.lit(self.atom("state", f.text))
+        if f.kind == "word":
+            if f.text == "true":
+                return self.true
+            if f.text == "false":
+                return self.false
+            return self.lit(self.atom("word", f.text))
+        port, sep, text = F.split_label(f.text)
+        if text == "_":
+            return self.lit(self.atom("prefix", port + sep))
+        value = label_value(text, self.constants)
+        if value is None:  # bind_variables replaced every variable
+            raise RSSyntaxError(f"'{text}' is not a value", Span(
+                where.file, where.line, where.col + f.col - 1, where.line,
+                where.col + f.col - 1 + len(f.text)))
+        return self.lit(self.atom("label", f"{port}{sep}{format_value(value)}"))
+
+    def _bounded_op(self, kind: str, a: int, b: int, bound: int) -> int:
+        """``always[<=N] a``, ``eventually[<=N] b``, ``a until[<=N] b`` (module doc),
+        built from N = -1 upwards so that the table shares every level."""
+        tick = self.lit(self.atom("word", "tick"))
+        no_tick = self.neg(tick)
+        step = self.lit(self.atom("word", "any"))  # the run has not ended here
+        key = (kind, a, b, bound)
+        found = self._bounded.get(key)
+        if found is not None:
+            return found
+        level = self.true if kind == "always" else self.false
+        for n in range(bound + 1):
+            later = self.next(level)
+            if kind == "always":
+                level = self.unless(self.conj(a, no_tick),
+                                    self.conj(self.conj(a, tick), later))
+            elif kind == "eventually":
+                level = self.unless(self.conj(no_tick, step),
+                                    self.disj(b, self.conj(tick, later)))
+            else:
+                level = self.unless(self.conj(self.conj(a, no_tick), step),
+                                    self.disj(b, self.conj(self.conj(a, tick), later)))
+            self._bounded[(kind, a, b, n)] = level
+        return level
