@@ -6,8 +6,8 @@ Three steps, each documented in docs/properties.md:
 2. value variables are bound at their trigger (:func:`bind_variables`): in the
    smallest subformula ``G`` that contains every use of ``x``, the first use (an action
    atom such as ``grasp?x`` at ``G``'s own position) says which value ``x`` has, so
-   ``G`` becomes ``(grasp?v1 and G[v1]) or ... or (not grasp?_ and G[none])`` over the
-   port's domain, where ``G[none]`` has every atom that uses ``x`` false;
+   ``G`` becomes ``(grasp?v1 and G[v1]) or ... or (not (grasp?v1 or ...) and G[none])``
+   over the port's domain, where ``G[none]`` has every atom that uses ``x`` false;
 3. the formula goes to negation normal form over a hash-consed table
    (:class:`Core`), with ``next``, ``until`` (U) and ``release`` (R) as the only
    temporal operators.  Time bounds unfold into ticks:
@@ -140,11 +140,33 @@ def bind_variables(f: F.Formula, constants: Mapping[str, Value],
                    domain: Callable[[str], tuple[Value, ...]],
                    where: Span = FORMULA) -> F.Formula:
     """``f`` (patterns expanded) with every value variable bound at its trigger (module
-    doc); ``domain(port)`` gives the values a variable read on ``port`` can take."""
-    names = sorted(_vars(f, constants))
+    doc); ``domain(port)`` gives the values a variable read on ``port`` can take.
+
+    Variables whose binding subformula lies deeper are bound first, so that copying a
+    subformula for each value of one variable never moves another's binding place.
+    """
+    names = sorted(_vars(f, constants), key=lambda v: (-len(_place(f, v, constants)), v))
     for name in names:
         f = _bind(f, name, constants, domain, where)
     return f
+
+
+def _place(f: F.Formula, var: str, constants: Mapping[str, Value]) -> list[int]:
+    """The path (child indices) to the smallest subformula holding every use of var."""
+    path: list[int] = []
+    while True:
+        if isinstance(f, F.Unary):
+            f = f.arg
+            path.append(0)
+            continue
+        if isinstance(f, F.Binary):
+            left = var in _vars(f.left, constants)
+            right = var in _vars(f.right, constants)
+            if left != right:
+                f = f.left if left else f.right
+                path.append(0 if left else 1)
+                continue
+        return path
 
 
 def _bind(f: F.Formula, var: str, constants: Mapping[str, Value],
@@ -174,7 +196,11 @@ def _bind(f: F.Formula, var: str, constants: Mapping[str, Value],
                  where.col + atom.col - 1 + len(atom.text)))
     port, sep, _ = F.split_label(atom.text)
     values = domain(port.rpartition(".")[2])
-    out: F.Formula = F.Binary("and", F.Unary("not", F.Atom("label", f"{port}{sep}_")),
+    # no trigger here, or one whose value is outside the domain: var is none
+    triggered: F.Formula = F.Atom("word", "false")
+    for v in values:
+        triggered = F.Binary("or", triggered, F.Atom("label", f"{port}{sep}{_literal(v)}"))
+    out: F.Formula = F.Binary("and", F.Unary("not", triggered),
                               _substitute(f, var, None, constants))
     for v in reversed(values):
         case = F.Binary("and", F.Atom("label", f"{port}{sep}{_literal(v)}"),
