@@ -19,32 +19,19 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from robotschemas.errors import RSSyntaxError
-from robotschemas.semantics.lts import ABORT, LTS, OK, RUNNING
+from robotschemas.semantics.lts import LTS, RUNNING
 from robotschemas.verify import formula as F
 from robotschemas.verify.check import Property, check_ltl
 from robotschemas.verify.parse import parse_ltl
 from robotschemas.verify.space import explicit
 
 from .brute import Evaluator, Run, runs
+from .helpers import ltss
 
 LENGTH = 6
-LABELS = ["a?0", "a?1", "b!0", "b!1", "tau", "tick", "c.1"]
 ATOMS = ["a?0", "a?1", "a?_", "b!1", "b!_", "c.1", "c._", "tau", "tick", "any", "@ok",
          "@abort", "@end", "@stuck", "true", "false"]
 DOMAIN = {"a": (0, 1), "b": (0, 1), "c": (0, 1)}
-
-
-@st.composite
-def ltss(draw: st.DrawFn) -> LTS:
-    n = draw(st.integers(1, 4))
-    status = [RUNNING] + [draw(st.sampled_from([RUNNING, RUNNING, OK, ABORT]))
-                          for _ in range(n - 1)]
-    edges = []
-    for s in range(n):
-        k = draw(st.integers(1, 3)) if status[s] == RUNNING else draw(st.integers(0, 1))
-        for _ in range(k):
-            edges.append((s, draw(st.sampled_from(LABELS)), draw(st.integers(0, n - 1))))
-    return LTS.from_edges(n, sorted(set(edges)), status=status)
 
 
 def _atom(text: str) -> F.Atom:

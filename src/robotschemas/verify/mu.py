@@ -195,7 +195,30 @@ def evaluate(f: F.MuFormula, lts: LTS, constants: dict[str, Value] | None = None
         out[src[sel]] = True
         return out
 
+    free: dict[int, frozenset[str]] = {}
+    closed: dict[int, BoolArray] = {}
+    last: dict[int, BoolArray] = {}
+
+    def free_of(node: Node) -> frozenset[str]:
+        found = free.get(id(node))
+        if found is None:
+            found = free[id(node)] = frozenset(_free(node))
+        return found
+
     def ev(node: Node, env: dict[str, BoolArray]) -> BoolArray:
+        """The value of ``node``; a closed one is computed once, and a fixpoint starts
+        from its previous solution: in an alternation-free formula every variable free
+        in a mu is a mu's, and only grows (and the same for nu, shrinking), so that
+        solution is still on the right side of the new one (Emerson and Lei)."""
+        key = id(node)
+        if key in closed:
+            return closed[key]
+        value = compute(node, env)
+        if not free_of(node):
+            closed[key] = value
+        return value
+
+    def compute(node: Node, env: dict[str, BoolArray]) -> BoolArray:
         op = node[0]
         if op == "T":
             return np.ones(n, dtype=bool)
@@ -214,12 +237,15 @@ def evaluate(f: F.MuFormula, lts: LTS, constants: dict[str, Value] | None = None
                 return diamond(mask, inner)
             return ~diamond(mask, ~inner)
         var, body = str(node[1]), node[2]
-        current = np.zeros(n, dtype=bool) if op == "mu" else np.ones(n, dtype=bool)
+        current = last.get(id(node))
+        if current is None:
+            current = np.zeros(n, dtype=bool) if op == "mu" else np.ones(n, dtype=bool)
+        inner_env = dict(env)
         while True:
-            inner_env = dict(env)
             inner_env[var] = current
             nxt = ev(body, inner_env)  # type: ignore[arg-type]
             if np.array_equal(nxt, current):
+                last[id(node)] = current
                 return current
             current = nxt
 
