@@ -60,8 +60,10 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=cmd_verify)
 
 
-def _properties(args: argparse.Namespace, loaded: Any) -> list[tuple[str, list[Any]]]:
-    """``(plan, properties)`` groups to check, in order."""
+def _properties(args: argparse.Namespace, loaded: Any
+                ) -> tuple[list[tuple[str, list[Any]]], list[Any]]:
+    """``(plan, properties)`` groups to check (each plan is explored once), and every
+    property in the order given or declared."""
     from ..verify import Property, declared
 
     if args.formulas:
@@ -74,7 +76,7 @@ def _properties(args: argparse.Namespace, loaded: Any) -> list[tuple[str, list[A
             props.append(Property(f"{args.plan} |= {text}" if logic == "ltl" else
                                   f"{args.plan} |=mu {text}", args.plan, text, logic,
                                   Span(where, 1, 1, 1, 2)))
-        return [(args.plan, props)]
+        return [(args.plan, props)], props
     found = declared(loaded.program, args.plan)
     if not found:
         what = f"for {args.plan} " if args.plan else ""
@@ -83,7 +85,7 @@ def _properties(args: argparse.Namespace, loaded: Any) -> list[tuple[str, list[A
     groups: dict[str, list[Any]] = {}
     for prop in found:
         groups.setdefault(prop.plan, []).append(prop)
-    return list(groups.items())
+    return list(groups.items()), found
 
 
 def _formula_file(i: int, n: int) -> str:
@@ -95,10 +97,11 @@ def cmd_verify(args: argparse.Namespace) -> int:
     from ..verify import verify
 
     loaded = load(args.file)
-    groups = _properties(args, loaded)
+    groups, ordered = _properties(args, loaded)
     sources = {_formula_file(i, len(args.formulas)): text
                for i, (_, text) in enumerate(args.formulas)}
     reports = []
+    order = {id(p): i for i, p in enumerate(ordered)}
     for plan, props in groups:
         try:
             report = verify(loaded.program, plan, props, timed=not args.untimed,
@@ -113,7 +116,9 @@ def cmd_verify(args: argparse.Namespace) -> int:
         except RSError as e:
             raise CommandError(f"rs: error: {e}") from None
         reports.append((plan, report))
-    verdicts = [(plan, report, v) for plan, report in reports for v in report.verdicts]
+    # in the order the properties were given or declared
+    verdicts = sorted(((plan, report, v) for plan, report in reports for v in report.verdicts),
+                      key=lambda item: order[id(item[2].prop)])
     for _, report in reports:
         for message, span in report.problems:
             where = f"{span}: " if span.line else ""
