@@ -65,5 +65,6 @@ def test_property_is_a_reserved_word() -> None:
 
 
 def test_the_declaration_needs_a_formula() -> None:
-    with pytest.raises(RSSyntaxError, match="expected '|=' and a formula"):
+    with pytest.raises(RSSyntaxError) as e:
         parse_program("T = NULL\nproperty P = T\n")
+    assert e.value.message == "unexpected end of line; expected '|=' and a formula"
