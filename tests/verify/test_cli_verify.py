@@ -44,7 +44,7 @@ def test_every_declared_property(here: Path, capsys: Capture) -> None:
     assert untime(out.out) == (
         "Ends (Gripper |= always (grasp?_ -> eventually @end)): holds (32 product states; "
         "liveness: nested depth-first search of the product; T s)\n"
-        "Quick (Hold |= always (grasp?_ -> eventually[<=1] @end)): FAILS (40 product "
+        "Quick (Hold |= always (grasp?_ -> eventually[<=1] @end)): FAILS (28 product "
         "states; safety: breadth-first search of the product; T s)\n"
         "  counterexample: a run of 4 steps after which the property cannot hold any "
         "more, whatever comes next\n"

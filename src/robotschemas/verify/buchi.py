@@ -23,7 +23,7 @@ Examples
 >>> core.atoms
 [('state', '@ok')]
 >>> [(c.pos, c.neg, c.target, c.marks) for c in aut.covers(aut.initial)]
-[(0, 0, 0, 0), (1, 0, 1, 1)]
+[(0, 1, 0, 0), (1, 0, 1, 1)]
 >>> aut.covers(1)[0].target == aut.empty
 True
 """
@@ -86,17 +86,63 @@ class Automaton:
 
     def _expand(self, q: int) -> list[Cover]:
         nodes = self.core.nodes
+        consistent = self.core.consistent
+        neg_of = self.core.neg
         raw: list[tuple[int, int, frozenset[int], frozenset[int]]] = []
 
-        def go(todo: list[int], done: frozenset[int], pos: int, neg: int,
-               nxt: frozenset[int], put_off: frozenset[int]) -> None:
-            while todo:
+        def _not(f: int) -> tuple[int, ...]:
+            """The negation of ``f`` if it is a literal (a cheap test of the letter)."""
+            return (neg_of(f),) if nodes[f][0] == "L" else ()
+
+        def go(todo: list[int], done: set[int], pos: int, neg: int, nxt: frozenset[int],
+               put_off: frozenset[int]) -> None:
+            """Expand the formulas of ``todo`` (``done``: already asserted here); the
+            formulas that need no choice first, so that a branch that cannot be true
+            of any letter dies before it splits."""
+            todo = list(todo)
+            done = set(done)
+            choices: list[int] = []
+            while todo or choices:
+                if not todo:
+                    f = choices.pop()
+                    if f in done:
+                        continue
+                    done.add(f)
+                    node = nodes[f]
+                    op = node[0]
+                    a = int(node[1])  # type: ignore[call-overload]
+                    b = int(node[2])  # type: ignore[call-overload]
+                    rest = todo + choices
+                    # where the first branch is a literal, the second one asks for its
+                    # negation: the branches then read different letters (a or b is
+                    # a or (not a and b)), and no letter has two ways through
+                    if op == "|":
+                        if a in done or b in done:  # already true here
+                            continue
+                        if nodes[b][0] == "L" and nodes[a][0] != "L":
+                            a, b = b, a
+                        go([*rest, a], done, pos, neg, nxt, put_off)
+                        go([*rest, *_not(a), b], done, pos, neg, nxt, put_off)
+                    elif op == "U":  # b now, or a now and a U b next (put off)
+                        if b in done:
+                            continue
+                        go([*rest, b], done, pos, neg, nxt, put_off)
+                        go([*rest, *_not(b), a], done, pos, neg, nxt | {f}, put_off | {f})
+                    else:  # R: a and b now (released), or b now and a R b next
+                        if a in done and b in done:
+                            continue
+                        go([*rest, a, b], done, pos, neg, nxt, put_off)
+                        go([*rest, *_not(a), b], done, pos, neg, nxt | {f}, put_off)
+                    return
                 f = todo.pop()
                 if f in done:
                     continue
-                done = done | {f}
                 node = nodes[f]
                 op = node[0]
+                if op in ("|", "U", "R"):
+                    choices.append(f)
+                    continue
+                done.add(f)
                 if op == "T":
                     continue
                 if op == "F":
@@ -104,37 +150,20 @@ class Automaton:
                 if op == "L":
                     bit = 1 << int(node[1])  # type: ignore[call-overload]
                     if node[2]:
-                        if neg & bit:
-                            return
                         pos |= bit
                     else:
-                        if pos & bit:
-                            return
                         neg |= bit
+                    if pos & neg or not consistent(pos, neg):
+                        return
                     continue
                 a = int(node[1])  # type: ignore[call-overload]
                 if op == "X":
                     nxt = nxt | {a}
                     continue
-                b = int(node[2])  # type: ignore[call-overload]
-                if op == "&":
-                    todo = [*todo, a, b]
-                    continue
-                if op == "|":
-                    go([*todo, a], done, pos, neg, nxt, put_off)
-                    go([*todo, b], done, pos, neg, nxt, put_off)
-                    return
-                if op == "U":  # b now, or a now and a U b next (put off)
-                    go([*todo, b], done, pos, neg, nxt, put_off)
-                    go([*todo, a], done, pos, neg, nxt | {f}, put_off | {f})
-                    return
-                # R: a and b now (released), or b now and a R b next
-                go([*todo, a, b], done, pos, neg, nxt, put_off)
-                go([*todo, b], done, pos, neg, nxt | {f}, put_off)
-                return
+                todo += [a, int(node[2])]  # type: ignore[call-overload]
             raw.append((pos, neg, nxt, put_off))
 
-        go(sorted(self.states[q]), frozenset(), 0, 0, frozenset(), frozenset())
+        go(sorted(self.states[q]), set(), 0, 0, frozenset(), frozenset())
         seen: dict[tuple[int, int, int], int] = {}
         for pos, neg, nxt, put_off in raw:
             marks = self.all_marks
@@ -142,12 +171,16 @@ class Automaton:
                 marks &= ~self._until_bit.get(u, 0)
             key = (pos, neg, self._state(nxt))
             seen[key] = seen.get(key, 0) | marks  # same letter and target: union of marks
-        covers = [Cover(p, n, t, m) for (p, n, t), m in seen.items()]
-        # a cover that asks more of the letter for the same target and marks is useless
-        kept = [c for c in covers if not any(
-            d is not c and d.target == c.target and d.marks | c.marks == d.marks
-            and d.pos & c.pos == d.pos and d.neg & c.neg == d.neg
-            and (d.pos, d.neg, d.marks) != (c.pos, c.neg, c.marks) for d in covers)]
+        by_target: dict[int, list[Cover]] = {}
+        for (p, n, t), m in seen.items():
+            by_target.setdefault(t, []).append(Cover(p, n, t, m))
+        kept: list[Cover] = []
+        for group in by_target.values():
+            # a cover that asks more of the letter for the same target and no more
+            # marks is never needed
+            kept += [c for c in group if not any(
+                d is not c and d.marks | c.marks == d.marks and d.pos & c.pos == d.pos
+                and d.neg & c.neg == d.neg for d in group)]
         kept.sort(key=lambda c: (c.target, c.pos, c.neg, c.marks))
         return kept
 

@@ -230,6 +230,7 @@ class Core:
         self.true = self._make(("T",))
         self.false = self._make(("F",))
         self._bounded: dict[tuple[str, int, int, int], int] = {}
+        self._consistent: dict[tuple[int, int], bool] = {}
 
     # ----------------------------------------------------------- building
     def _make(self, node: Node) -> int:
@@ -288,8 +289,10 @@ class Core:
         return self._make(("R", a, b))
 
     def unless(self, a: int, b: int) -> int:
-        """``a unless b`` (weak until) is ``b R (a or b)``."""
-        return self.release(b, self.disj(a, b))
+        """``a unless b`` (weak until): ``(not a or b) R (a or b)``, which is ``b R (a or
+        b)``; written so, its negation ``(a and not b) U (not a and not b)`` can put
+        off its until only where ``a`` holds, which keeps the automaton small."""
+        return self.release(self.disj(self.neg(a), b), self.disj(a, b))
 
     def neg(self, f: int) -> int:
         """The negation of ``f``, in negation normal form."""
@@ -316,6 +319,47 @@ class Core:
         return out
 
     # ---------------------------------------------------------- questions
+    def consistent(self, pos: int, neg: int) -> bool:
+        """Whether some letter makes every atom of ``pos`` true and every atom of ``neg``
+        false (bit masks over ``atoms``): a position has one status and the step from
+        it one label.  Conservative: True when unsure."""
+        key = (pos, neg)
+        found = self._consistent.get(key)
+        if found is None:
+            found = self._consistent[key] = self._check_letter(pos, neg)
+        return found
+
+    def _check_letter(self, pos: int, neg: int) -> bool:
+        on = [self.atoms[i] for i in range(len(self.atoms)) if pos >> i & 1]
+        off = [self.atoms[i] for i in range(len(self.atoms)) if neg >> i & 1]
+        states = {t for k, t in on if k == "state"}
+        not_states = {t for k, t in off if k == "state"}
+        if {"@ok", "@abort"} <= states or "@stuck" in states and states & {
+                "@ok", "@abort", "@end"}:
+            return False
+        if states & {"@ok", "@abort"} and "@end" in not_states:
+            return False
+        if "@end" in states and {"@ok", "@abort"} <= not_states:
+            return False
+        acts = [(k, t) for k, t in on if k != "state" and (k, t) != ("word", "any")]
+        if not acts:
+            return True
+        if ("word", "any") in off:
+            return False
+        exact = {t for k, t in acts if k in ("label", "word")}
+        if len(exact) > 1:
+            return False
+        prefixes = [t for k, t in acts if k == "prefix"]
+        if exact:
+            (label,) = exact
+            if not all(label.startswith(p) for p in prefixes):
+                return False
+            return not any((k in ("label", "word") and t == label) or
+                           (k == "prefix" and label.startswith(t)) for k, t in off)
+        longest = max(prefixes, key=len)
+        return all(longest.startswith(p) for p in prefixes) and not any(
+            k == "prefix" and longest.startswith(t) for k, t in off)
+
     def is_safety(self, f: int) -> bool:
         """Whether every violation of ``f`` is finite: ``f`` has no U (syntactically)."""
         seen: set[int] = set()
