@@ -2,9 +2,10 @@
 each, the text ``rs verify`` prints, the trace file, and a picture.
 
 The subterm that moves in a step is found by comparing the states of the semantics
-before and after it: the *leaves* of a state are its innermost running processes
-(primitives, automata, abstract schemas); a leaf of the state before that is not in
-the state after has moved (it took a step, or ended in it).  Each is shown as the
+before and after it, part by part: the *leaves* of a state are its innermost running
+processes (primitives, automata, abstract schemas); a leaf whose part of the state
+changes has moved: it took the step, or ended in it (killed by a ``#`` that the step
+ended, say).  Each is shown as the
 analyser describes it (``IN[grasp]``, ``DELAY[2 left]``, ``OUT[ring, 1]``), with the
 defined schema it runs in.  The environment's writes and reads, and ``tick`` when no
 delay counts down, say so in words.
@@ -28,7 +29,6 @@ Examples
 from __future__ import annotations
 
 import hashlib
-from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -37,6 +37,7 @@ from ..expressions import Value
 from ..semantics.core import ENDED, Node, State
 from ..semantics.explore import RootState, describe_root
 from ..semantics.lts import ABORT, OK, STATUS_NAMES, TICK
+from ..semantics.sharing import SharedRef
 from .formula import split_label
 from .ltl import label_value
 from .search import Lasso
@@ -80,24 +81,60 @@ class Counterexample:
         return {"kind": self.kind, "prefix": self.prefix, "cycle": self.cycle}
 
 
-def _leaves(st: Any, context: str, out: list[tuple[State, str]]) -> None:
-    """The innermost running processes of ``st``, each with the schema it runs in."""
+def _leaves(st: Any, context: str, out: list[tuple[State, str]]) -> bool:
+    """Add the innermost running processes of ``st`` to ``out``, each with the schema
+    it runs in (a reference to a shared SI is no leaf: the SI itself is one, in its
+    scope's table); whether ``st`` holds a process at all."""
     if not isinstance(st, tuple) or not st:
-        return
+        return False
     head = st[0]
+    if isinstance(head, SharedRef):
+        return True
+    if isinstance(head, Node):
+        name = getattr(head, "schema", None)
+        inner = name if isinstance(name, str) else context
+        found = False
+        for part in st[1:]:
+            found = _leaves(part, inner, out) or found
+        if not found:  # no process inside: st is a leaf
+            out.append((st, context))
+        return True
+    if head is ENDED:
+        return False
+    found = False
+    for part in st:  # a tuple of states (components, a sharing table)
+        found = _leaves(part, context, out) or found
+    return found
+
+
+def _diff(before: Any, after: Any, context: str, out: list[tuple[State, str]]) -> None:
+    """The leaves of ``before`` that move or end on the way to ``after``, found by
+    walking both states in step: a part that stays is skipped, a part whose own data
+    changes (a delay counting down) is a leaf that moved, and a part replaced by
+    another (a sequence handing over, an end) moved or ended with everything in it."""
+    if before is after or not isinstance(before, tuple) or not before or before == after:
+        return
+    head = before[0]
+    if isinstance(head, SharedRef) or head is ENDED:
+        return
+    same = isinstance(after, tuple) and len(after) == len(before) and after and (
+        after[0] is head if isinstance(head, Node) else not isinstance(after[0], Node))
+    if not same:
+        _leaves(before, context, out)
+        return
     if isinstance(head, Node):
         name = getattr(head, "schema", None)
         inner = name if isinstance(name, str) else context
         found = len(out)
-        for part in st[1:]:
-            _leaves(part, inner, out)
-        if len(out) == found:  # no process inside: st is a leaf
-            out.append((st, context))
+        holds = False
+        for b, a in zip(before[1:], after[1:], strict=True):
+            holds = _leaves(b, inner, []) or holds
+            _diff(b, a, inner, out)
+        if not holds and len(out) == found:  # a leaf whose own data changed
+            out.append((before, context))
         return
-    if head is ENDED:
-        return
-    for part in st:  # a tuple of states (components, a sharing table)
-        _leaves(part, context, out)
+    for b, a in zip(before, after, strict=True):  # a tuple of states
+        _diff(b, a, context, out)
 
 
 def _describe(leaf: State, context: str) -> str:
@@ -109,35 +146,36 @@ def _describe(leaf: State, context: str) -> str:
     return text
 
 
-def moving(before: RootState, after: RootState, label: str) -> str:
+def moving(before: RootState, after: RootState, label: str,
+           ports: tuple[str, ...] | None = None) -> str:
     """What moves in the step ``before --label--> after`` (module doc)."""
     if label in ("ok", "abort", "stuck"):
         return "the run has ended" if label != "stuck" else "nothing can happen any more"
     for sep, verb in (("?", "writes"), ("!", "reads")):
         if sep in label and "." not in label.split(sep)[0]:
             return f"the environment {verb} {label.split(sep)[0]}"
-    old: list[tuple[State, str]] = []
-    new: list[tuple[State, str]] = []
+    found: list[tuple[State, str]] = []
     try:
-        _leaves(before[0], "", old)
-        _leaves(after[0], "", new)
+        _diff(before[0], after[0], "", found)
     except RecursionError:
         return "(too deep to show)"
-    left = Counter(s for s, _ in new)
     moved: list[str] = []
-    for leaf, context in old:
-        if left[leaf]:
-            left[leaf] -= 1
-        else:
-            text = _describe(leaf, context)
-            if text not in moved:
-                moved.append(text)
+    for leaf, context in found:
+        text = _describe(leaf, context)
+        if text not in moved:
+            moved.append(text)
+    head, sep, value = split_label(label)
+    transfer = sep == "." and label not in ("tau", TICK)
+    if transfer:
+        moved.insert(0, f"the connection {head} carries {value}")
     if moved:
         return ", ".join(moved)
     if label == TICK:
         return "time passes"
-    ts = before[0]
-    return f"a step inside {ts[0].describe(ts)}" if isinstance(ts[0], Node) else ""
+    for port, old_v, new_v in zip(ports or (), before[1], after[1], strict=False):
+        if old_v != new_v:  # a step that only fills or empties a slot of the plan
+            return f"a process {'writes' if old_v is None else 'takes'} {port}"
+    return "a value moves between two slots (a hidden connection)"
 
 
 def _continuation(space: Space, s: int) -> str:
@@ -154,7 +192,8 @@ def build(space: Space, lasso: Lasso) -> Counterexample:
     have_roots = bool(space.roots)
     for src, a, dst in raw:
         label = _continuation(space, src) if a == STUTTER else space.labels[a]
-        what = moving(space.roots[src], space.roots[dst], label) if have_roots else ""
+        what = moving(space.roots[src], space.roots[dst], label, space.ports) \
+            if have_roots else ""
         steps.append(CexStep(label, what, ticks, src, dst))
         if label == TICK:
             ticks += 1
