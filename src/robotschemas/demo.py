@@ -11,6 +11,8 @@
    analysed, and run with Python leaves, one run drawn;
 6. the robot runs are written as pages for the browser, with a screenshot of each in
    ``docs/images`` (when headless Chromium is there).
+7. the requirements of the paper's examples (``examples/requirements.rs``) are proved
+   with ``rs verify``, and one that does not hold is shown with its counterexample.
 
 Run with ``python -m robotschemas.demo [OUTDIR]`` (default ``out/``).
 """
@@ -250,6 +252,41 @@ def _lts_page(folder: str, images: str | None) -> str:
     return page
 
 
+def requirements(console: Console, examples: str) -> bool:
+    """Prove every property declared in ``examples/requirements.rs``; show one that
+    fails.  Whether all the declared ones hold."""
+    from .verify import Property, declared, verify
+    from .verify.counterexample import lines
+
+    console.rule("[bold]7. Requirements, proved (rs verify examples/requirements.rs)")
+    path = os.path.join(examples, "requirements.rs")
+    with open(path, encoding="utf-8") as f:
+        prog = parse_program(f.read(), path)
+    table = Table()
+    for col in ("property", "plan", "verdict", "method", "product states", "s"):
+        table.add_column(col)
+    props = declared(prog)
+    every = True
+    for plan in dict.fromkeys(p.plan for p in props):
+        for v in verify(prog, plan, [p for p in props if p.plan == plan]).verdicts:
+            every = every and v.holds is True
+            word = {True: "[green]holds[/]", False: "[bold red]FAILS[/]",
+                    None: "[yellow]inconclusive[/]"}[v.holds]
+            table.add_row(v.prop.name, plan, word, v.method.split(":")[0],
+                          f"{v.states:,}", f"{v.seconds:.2f}")
+    console.print(table)
+    race = "always (obstacle?_ -> eventually[<=0] @abort)"
+    (v,) = verify(prog, "Plan29", [Property("race", "Plan29", race)]).verdicts
+    console.print(f"One that fails: Plan29 |= {race}  ->  "
+                  f"{'holds' if v.holds else 'FAILS'}")
+    if v.counterexample is not None:
+        console.print("\n".join(lines(v.counterexample)), markup=False, highlight=False)
+        console.print("  In words: the sensors report the obstacle and the contact in "
+                      "the same instant, and the goal condition takes its value first: "
+                      "the move ends ok although an obstacle was seen.")
+    return every
+
+
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     out = args[0] if args else "out"
@@ -262,8 +299,9 @@ def main(argv: list[str] | None = None) -> int:
     algebra(console)
     behaviour_trees(console, examples, out)
     view(console, out)
+    proved = requirements(console, examples)
     console.rule(f"done in {time.perf_counter() - began:.0f} s; pictures in {out}/")
-    return 0
+    return 0 if proved else 1
 
 
 if __name__ == "__main__":
