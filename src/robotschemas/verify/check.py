@@ -26,6 +26,8 @@ Examples
 
 from __future__ import annotations
 
+import gc
+import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -194,7 +196,16 @@ def check_ltl(space: Space, p: Property, f: F.Formula, domain: Any,
     aut = Automaton(core, core.neg(phi))
     letters = Letters(core)
     safety = core.is_safety(phi)
-    result = (search_safety if safety else search_liveness)(space, aut, letters)
+    gc_was_on = gc.isenabled()
+    gc.disable()  # the states are acyclic tuples: collecting them is wasted work
+    old_limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old_limit, 6_000))  # deep states: `::` nests networks
+    try:
+        result = (search_safety if safety else search_liveness)(space, aut, letters)
+    finally:
+        sys.setrecursionlimit(old_limit)
+        if gc_was_on:
+            gc.enable()
     cex = build(space, result.counterexample) if result.counterexample else None
     reason = space.reason if not result.complete else None
     return Verdict(p, result.holds, result.complete, result.states,

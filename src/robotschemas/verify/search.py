@@ -113,7 +113,12 @@ class Letters:
 
 
 class _Product:
-    """Successors of product states (shared by both searches)."""
+    """Successors of product states (shared by both searches).
+
+    ``rest`` (the low bits of a key) is ``q * width + level``; its transitions are
+    kept as ``(pos, neg, rest of the target)`` triples, the label bits of the plan's
+    labels in a list indexed like ``space.labels``.
+    """
 
     def __init__(self, space: Space, aut: Automaton, letters: Letters, levels: bool) -> None:
         self.space = space
@@ -122,39 +127,53 @@ class _Product:
         self.k = aut.levels if levels else 0
         self.width = self.k + 1 if levels else 1
         self.frontier = False
-        self._label_bits: list[int] = []
+        self.label_bits: list[int] = []
+        self.uses_state = bool(letters.state_masks)
+        self._out: dict[int, tuple[tuple[int, int, int], ...]] = {}
 
-    def bits_of_label(self, a: int) -> int:
-        lb = self._label_bits
+    def sync_labels(self) -> list[int]:
+        """The label bits, for every label found so far."""
+        lb = self.label_bits
         labels = self.space.labels
         while len(lb) < len(labels):
             lb.append(self.letters.label_bits(labels[len(lb)]))
-        return lb[a]
+        return lb
+
+    def transitions(self, rest: int) -> tuple[tuple[int, int, int], ...]:
+        found = self._out.get(rest)
+        if found is None:
+            q, lvl = divmod(rest, self.width)
+            k, width = self.k, self.width
+            nl = self.aut.next_level
+            found = self._out[rest] = tuple(
+                (c.pos, c.neg, c.target * width + (nl(lvl, c.marks) if k else 0))
+                for c in self.aut.covers(q))
+        return found
 
     def post(self, key: int) -> list[tuple[int, int]] | None:
         """``(successor key, label id)`` pairs, or None on the frontier."""
         s = key >> SHIFT
-        rest = key & LOW
-        q, lvl = divmod(rest, self.width)
         space = self.space
         moves = space.moves(s)
         if moves is None:
             self.frontier = True
             return None
-        sbits = self.letters.state_bits(space, s, moves)
-        if not moves:
-            moves = ((STUTTER, s),)
-        covers = self.aut.covers(q)
+        sbits = self.letters.state_bits(space, s, moves) if self.uses_state else 0
+        lb = self.sync_labels()
         out: list[tuple[int, int]] = []
-        width, k = self.width, self.k
-        next_level = self.aut.next_level
+        push = out.append
+        trans = self.transitions(key & LOW)
+        if not moves:
+            for pos, neg, low in trans:
+                if sbits & pos == pos and not sbits & neg:
+                    push((key & ~LOW | low, STUTTER))
+            return out
         for a, t in moves:
-            v = sbits | (self.bits_of_label(a) if a >= 0 else 0)
+            v = sbits | lb[a]
             base = t << SHIFT
-            for c in covers:
-                if v & c.pos == c.pos and not v & c.neg:
-                    lvl2 = next_level(lvl, c.marks) if k else 0
-                    out.append((base | (c.target * width + lvl2), a))
+            for pos, neg, low in trans:
+                if v & pos == pos and not v & neg:
+                    push((base | low, a))
         return out
 
 
@@ -169,7 +188,7 @@ def search_safety(space: Space, aut: Automaton, letters: Letters) -> SearchResul
     empty = aut.empty
     start = aut.initial
     if start == empty:  # the property is false: any run violates it at once
-        return SearchResult(False, space.complete, 1, Lasso("finite", []))
+        return SearchResult(False, True, 1, Lasso("finite", []))
     parent: dict[int, tuple[int, int]] = {start: (-1, -1)}
     queue = deque([start])
     stutter_cache: dict[tuple[int, int], bool] = {}
@@ -189,10 +208,16 @@ def search_safety(space: Space, aut: Automaton, letters: Letters) -> SearchResul
             steps.append((key >> SHIFT, last[1], last[0] >> SHIFT))
         return Lasso("finite", steps)
 
+    moves_of = space.moves
+    transitions = prod.transitions
+    uses_state = prod.uses_state
+    lb = prod.sync_labels()
+    append = queue.append
+    popleft = queue.popleft
     while queue:
-        key = queue.popleft()
+        key = popleft()
         s = key >> SHIFT
-        moves = space.moves(s)
+        moves = moves_of(s)
         if moves is None:
             prod.frontier = True
             continue
@@ -203,16 +228,25 @@ def search_safety(space: Space, aut: Automaton, letters: Letters) -> SearchResul
             if found is None:
                 found = stutter_cache[(q, bits)] = _stutter_reaches(aut, q, bits)
             if found:
-                return SearchResult(False, space.complete, len(parent), path(key, None))
+                return SearchResult(False, not prod.frontier, len(parent), path(key, None))
             continue
-        for nk, a in prod.post(key) or ():
-            if nk & LOW == empty:
-                return SearchResult(False, space.complete and not prod.frontier,
-                                    len(parent), path(key, (nk, a)))
-            if nk not in parent:
-                parent[nk] = (key, a)
-                queue.append(nk)
-    done = space.complete and not prod.frontier
+        if len(lb) < len(space.labels):
+            lb = prod.sync_labels()
+        sbits = letters.state_bits(space, s, moves) if uses_state else 0
+        trans = transitions(key & LOW)
+        for a, t in moves:
+            v = sbits | lb[a]
+            base = t << SHIFT
+            for pos, neg, low in trans:
+                if v & pos == pos and not v & neg:
+                    if low == empty:
+                        return SearchResult(False, not prod.frontier, len(parent),
+                                            path(key, (base | low, a)))
+                    nk = base | low
+                    if nk not in parent:
+                        parent[nk] = (key, a)
+                        append(nk)
+    done = not prod.frontier
     return SearchResult(True if done else None, done, len(parent))
 
 
@@ -269,7 +303,7 @@ def search_liveness(space: Space, aut: Automaton, letters: Letters) -> SearchRes
             nk, a = succs[i]
             c = color.get(nk)
             if c == CYAN and (accepting(key) or accepting(nk)):
-                return SearchResult(False, space.complete and not prod.frontier, len(color),
+                return SearchResult(False, not prod.frontier, len(color),
                                     lasso(where[nk], [nk], [a]))
             if c is None:
                 color[nk] = CYAN
@@ -280,14 +314,14 @@ def search_liveness(space: Space, aut: Automaton, letters: Letters) -> SearchRes
             found = _red(key, post, color)
             if found is not None:
                 r_keys, r_labels = found
-                return SearchResult(False, space.complete and not prod.frontier, len(color),
+                return SearchResult(False, not prod.frontier, len(color),
                                     lasso(where[r_keys[-1]], r_keys[1:], r_labels[1:]))
             color[key] = RED
         else:
             color[key] = BLUE
         blue.pop()
         del where[key]
-    done = space.complete and not prod.frontier
+    done = not prod.frontier
     return SearchResult(True if done else None, done, len(color))
 
 
