@@ -334,8 +334,8 @@ class Core:
         off = [self.atoms[i] for i in range(len(self.atoms)) if neg >> i & 1]
         states = {t for k, t in on if k == "state"}
         not_states = {t for k, t in off if k == "state"}
-        if {"@ok", "@abort"} <= states or "@stuck" in states and states & {
-                "@ok", "@abort", "@end"}:
+        if {"@ok", "@abort"} <= states or (
+                "@stuck" in states and states & {"@ok", "@abort", "@end"}):
             return False
         if states & {"@ok", "@abort"} and "@end" in not_states:
             return False
