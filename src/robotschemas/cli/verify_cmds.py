@@ -163,8 +163,8 @@ def _verdict_lines(v: Any, untimed: bool) -> list[str]:
     if v.counterexample is not None:
         out.extend(lines(v.counterexample))
         if untimed:
-            out.append("    (untimed: this run need not be a run of the timed semantics, "
-                       "which rs conform and rs run check)")
+            out.append("    (found untimed: it need not be a run of the timed semantics, "
+                       "which rs conform checks)")
     for z in v.zeno:
         out.append(_zeno_line(None, z))
     return out
