@@ -7,7 +7,7 @@ import importlib
 import pytest
 
 PACKAGES = ["robotschemas", "robotschemas.automata", "robotschemas.equivalence",
-            "robotschemas.bt", "robotschemas.viz.web"]
+            "robotschemas.bt", "robotschemas.viz.web", "robotschemas.verify"]
 
 
 @pytest.mark.parametrize("name", PACKAGES)
