@@ -36,7 +36,8 @@ from typing import Any
 from ..errors import RSError, Span
 from ..loader import program_of, resolve_target
 from ..semantics.compile import Compiler
-from ..semantics.explore import explore, successors
+from ..semantics.explore import Exploration, explore, successors
+from ..semantics.lts import LTS
 from ..syntax import ast as A
 from . import formula as F
 from .buchi import Automaton
@@ -145,6 +146,8 @@ def verify(program: A.Program | str, plan: str, properties: Sequence[Property], 
     compiler = Compiler(model)
     node = compiler.term(term)
     space: Space | None = None
+    whole: Exploration | None = None  # the whole LTS, for the mu-calculus
+    small: LTS | None = None  # and minimised
     out: list[Verdict] = []
     problems: dict[str, Span] = {}
     constants: dict[str, Any] = dict(model.enum_constants)
@@ -152,19 +155,23 @@ def verify(program: A.Program | str, plan: str, properties: Sequence[Property], 
         began = time.perf_counter()
         if p.logic == "mu":
             assert not isinstance(f, F.Atom | F.Unary | F.Binary | F.Pattern)
-            exp = explore(node, model, timed=timed, max_states=max_states,
-                          max_live=max_live, compiler=compiler)
-            problems.update(exp.problems)
-            if not exp.complete:
-                verdict = Verdict(p, None, False, exp.lts.num_states, _MU, reason=exp.reason)
-            else:
-                from ..equivalence import minimize
+            if whole is None:  # every mu-calculus property of the plan uses it
+                whole = explore(node, model, timed=timed, max_states=max_states,
+                                max_live=max_live, compiler=compiler)
+                problems.update(whole.problems)
+                if whole.complete:
+                    from ..equivalence import minimize
 
+                    small = minimize(whole.lts, "strong")
+            if not whole.complete or small is None:
+                verdict = Verdict(p, None, False, whole.lts.num_states, _MU,
+                                  reason=whole.reason)
+            else:
                 try:
-                    holds = holds_at_initial(f, minimize(exp.lts, "strong"), constants)
+                    holds = holds_at_initial(f, small, constants)
                 except MuError as e:
                     raise RSError(f"{p.name}: {e}") from None
-                verdict = Verdict(p, holds, True, exp.lts.num_states, _MU)
+                verdict = Verdict(p, holds, True, whole.lts.num_states, _MU)
             verdict.seconds = time.perf_counter() - began
             out.append(verdict)
             continue

@@ -40,6 +40,7 @@ Examples
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from ..semantics.lts import ABORT, OK, RUNNING, TAU, TICK
@@ -325,10 +326,12 @@ def search_liveness(space: Space, aut: Automaton, letters: Letters) -> SearchRes
     return SearchResult(True if done else None, done, len(color))
 
 
-def _red(seed: int, post: object, color: dict[int, int]) -> tuple[list[int], list[int]] | None:
+Post = Callable[[int], "list[tuple[int, int]] | None"]
+
+
+def _red(seed: int, post: Post, color: dict[int, int]) -> tuple[list[int], list[int]] | None:
     """The second search: from ``seed`` through blue states to a cyan one (the keys
     and labels of the path, the cyan key last), or None (and the states turn red)."""
-    assert callable(post)
     stack: list[list[object]] = [[seed, post(seed), 0, -1]]
     while stack:
         frame = stack[-1]
