@@ -202,3 +202,12 @@ def test_formula_errors_are_located() -> None:
 def test_bad_plans_are_input_errors() -> None:
     with pytest.raises(RSError, match="not defined"):
         one("Nope", "true", False)
+
+
+def test_a_deep_chain_of_definitions() -> None:
+    # starting the plan nests 1,000 instance starts: the checker raises the recursion
+    # limit as the explorer does
+    text = "port x\n" + "".join(f"A{i} = A{i + 1}\n" for i in range(999)) + \
+        "A999 = OUT[x, 1]\n"
+    (v,) = verify(text, "A0", [Property("P", "A0", "eventually x!1")], timed=False).verdicts
+    assert v.holds is True

@@ -27,12 +27,12 @@ Examples
 from __future__ import annotations
 
 import gc
-import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from .._limits import deep_recursion
 from ..errors import RSError, Span
 from ..loader import program_of, resolve_target
 from ..semantics.compile import Compiler
@@ -136,7 +136,12 @@ def verify(program: A.Program | str, plan: str, properties: Sequence[Property], 
     for a program with errors, :class:`~robotschemas.errors.RSError` for other bad
     input (an unknown plan, a mu-calculus formula that is not alternation-free).
     """
-    prog = program_of(program)
+    with deep_recursion():  # starting a plan nests calls (see robotschemas._limits)
+        return _verify(program_of(program), plan, properties, timed, max_states, max_live)
+
+
+def _verify(prog: A.Program, plan: str, properties: Sequence[Property], timed: bool,
+            max_states: int, max_live: int | None) -> Report:
     model, term = resolve_target(prog, plan, None)
     parsed: list[F.Formula | F.MuFormula] = []
     for p in properties:  # every formula parses before anything is explored
@@ -205,12 +210,10 @@ def check_ltl(space: Space, p: Property, f: F.Formula, domain: Any,
     safety = core.is_safety(phi)
     gc_was_on = gc.isenabled()
     gc.disable()  # the states are acyclic tuples: collecting them is wasted work
-    old_limit = sys.getrecursionlimit()
-    sys.setrecursionlimit(max(old_limit, 6_000))  # deep states: `::` nests networks
     try:
-        result = (search_safety if safety else search_liveness)(space, aut, letters)
+        with deep_recursion():
+            result = (search_safety if safety else search_liveness)(space, aut, letters)
     finally:
-        sys.setrecursionlimit(old_limit)
         if gc_was_on:
             gc.enable()
     cex = build(space, result.counterexample) if result.counterexample else None
