@@ -55,7 +55,7 @@ def register(sub: Any) -> None:
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.add_argument("--counterexample", metavar="F.json",
                    help="write the first counterexample as a trace (rs run --replay, "
-                   "rs conform and rs view read it)")
+                   "rs conform take it)")
     p.add_argument("--svg", metavar="F.svg", help="draw the first counterexample")
     p.set_defaults(handler=cmd_verify)
 
