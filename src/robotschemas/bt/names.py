@@ -13,11 +13,11 @@ from __future__ import annotations
 import re
 
 from ..syntax.ast import PRIMITIVES
+from ..syntax.printer import RESERVED_WORDS
 
 __all__ = ["RESERVED", "parse_number", "rs_literal", "rs_name", "rs_string"]
 
-RESERVED = frozenset({"port", "schema", "automaton", "connect", "expose", "as", "and",
-                      "or", "not", "true", "false", "pi", "e", *PRIMITIVES})
+RESERVED = frozenset({*RESERVED_WORDS, "true", "false", "pi", "e", *PRIMITIVES})
 
 
 def rs_name(text: str) -> str:
