@@ -29,7 +29,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from .bench_explore import DOMAIN, T1, T2, run_measured
+from .bench_explore import DOMAIN, T1, T2, alarm_clock, run_measured
 
 NONE, END, TAU, TICK = 0, 1, 2, 3
 
@@ -135,18 +135,7 @@ def alarm(n: int) -> Labelled:
     out += [f"active proctype Ring{k}() {{\n"
             f"  do :: atomic {{ pend{k} && nfull(ring{k}) -> ring{k}!1; pend{k} = 0; "
             f"{_set(TAU)} }} od\n}}" for k in range(n)]
-    out.append("active proctype Clock() {\n"
-               "  do\n"
-               "  :: atomic { alive && CALM ->\n"
-               "       if\n"
-               "       :: cnt > 1 -> cnt--\n"
-               "       :: else ->\n"
-               "          if\n"
-               f"          :: phase == 0 -> phase = 1; cnt = T2; {set_all(1)}\n"
-               f"          :: else -> phase = 0; cnt = T1; {set_all(0)}\n"
-               "          fi\n"
-               f"       fi; {_set(TICK)} }}\n"
-               "  od\n}")
+    out.append(alarm_clock(n, _set(TICK)))
     done = " && ".join(["!alive", "empty(button)", *(f"empty(ring{k})" for k in range(n))])
     out.append(f"active proctype Done() {{ atomic {{ {done} -> {_set(END)} }} }}")
     return Labelled("\n".join(out) + "\n", codes)
@@ -175,24 +164,10 @@ def spin_formula(formula: str, codes: dict[str, int]) -> str:
         code = codes.get(text)
         return f"(last == {code})" if code is not None else "false"
 
-    def show(g: int) -> str:
-        node = core.nodes[g]
-        op = node[0]
-        if op == "T":
-            return "true"
-        if op == "F":
-            return "false"
-        if op == "L":
-            text = atom(int(node[1]))  # type: ignore[call-overload]
-            return text if node[2] else f"!{text}"
-        if op == "X":
-            raise ValueError(f"{formula!r} has a next inside: SPIN's LTL here has no X")
-        a = show(int(node[1]))  # type: ignore[call-overload]
-        b = show(int(node[2]))  # type: ignore[call-overload]
-        sym = {"&": "&&", "|": "||", "U": "U", "R": "V"}[str(op)]
-        return f"({a} {sym} {b})"
-
-    return f"((last == {NONE}) U ((last != {NONE}) && {show(f)}))"
+    if any(core.nodes[g][0] == "X" for g in core.subformulas(f)):
+        raise ValueError(f"{formula!r} has a next inside: SPIN's LTL here has no X")
+    body = core.show(f, atom, {"&": "&&", "|": "||", "U": "U", "R": "V"})
+    return f"((last == {NONE}) U ((last != {NONE}) && {body}))"
 
 
 _STORED = re.compile(r"^\s*(\d+) states, stored", re.M)

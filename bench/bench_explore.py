@@ -185,19 +185,28 @@ def pml_alarm(n: int) -> str:
     out += [f"active proctype Ring{k}() {{\n"
             f"  do :: atomic {{ pend{k} && nfull(ring{k}) -> ring{k}!1; pend{k} = 0 }} od\n}}"
             for k in range(n)]
-    out.append("active proctype Clock() {\n"
-               "  do\n"
-               "  :: atomic { alive && CALM ->\n"
-               "       if\n"
-               "       :: cnt > 1 -> cnt--\n"
-               "       :: else ->\n"
-               "          if\n"
-               f"          :: phase == 0 -> phase = 1; cnt = T2; {set_all(1)}\n"
-               f"          :: else -> phase = 0; cnt = T1; {set_all(0)}\n"
-               "          fi\n"
-               "       fi }\n"
-               "  od\n}")
+    out.append(alarm_clock(n))
     return "\n".join(out) + "\n"
+
+
+def alarm_clock(n: int, after: str = "") -> str:
+    """The alarm's ``Clock`` process: a tick when no urgent step is enabled (``after``:
+    more statements of the same atomic step, e.g. one that records its label)."""
+    def set_all(v: int) -> str:
+        return " ".join(f"pend{k} = {v};" for k in range(n))
+
+    return ("active proctype Clock() {\n"
+            "  do\n"
+            "  :: atomic { alive && CALM ->\n"
+            "       if\n"
+            "       :: cnt > 1 -> cnt--\n"
+            "       :: else ->\n"
+            "          if\n"
+            f"          :: phase == 0 -> phase = 1; cnt = T2; {set_all(1)}\n"
+            f"          :: else -> phase = 0; cnt = T1; {set_all(0)}\n"
+            "          fi\n"
+            f"       fi{'; ' + after if after else ''} }}\n"
+            "  od\n}")
 
 
 @dataclass(frozen=True)

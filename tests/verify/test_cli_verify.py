@@ -208,3 +208,11 @@ def test_a_real_subprocess(here: Path) -> None:
                           text=True, timeout=120, check=False)
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["results"][0]["holds"] is True
+
+
+def test_a_behaviour_tree_file(capsys: Capture) -> None:
+    # a .xml file goes through its front end, as for rs analyze
+    tree = str(Path(__file__).resolve().parents[2] / "examples" / "bt" / "fetch.xml")
+    assert main(["verify", tree, "Fetch", "-p", "never @abort", "--json"]) == 1
+    (r,) = json.loads(capsys.readouterr().out)["results"]
+    assert r["holds"] is False and r["counterexample"]["kind"] == "finite"

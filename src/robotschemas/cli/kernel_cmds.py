@@ -202,18 +202,24 @@ def _replay(args: argparse.Namespace, loaded: Any) -> tuple[Any, list[Any], floa
     from ..kernel.run import replay_inputs
 
     trace = Trace.load(args.replay)
-    recorded = trace.header.get("definition")
-    if recorded not in (None, args.name):
-        sys.stderr.write(f"rs: warning: {args.replay} was recorded from '{recorded}', not "
-                         f"'{args.name or 'the term'}'\n")
-    digest = trace.header.get("source_sha256")
-    if digest and digest != hashlib.sha256(loaded.source.encode()).hexdigest():
-        sys.stderr.write(f"rs: warning: {args.file} has changed since {args.replay} was "
-                         "recorded (its SHA-256 differs from the trace's source_sha256)\n")
+    _warn_if_other(trace, args.name or "the term", args.file, loaded.source)
     until = args.until
     if until is None and trace.header.get("status") == "running":
         until = float(trace.header.get("time") or 0) + 1
     return trace, replay_inputs(trace), until
+
+
+def _warn_if_other(trace: Any, name: str | None, path: str, source: str) -> None:
+    """Warn when ``trace`` was recorded from another definition than ``name`` (None:
+    the recorded one), or from another version of the file."""
+    recorded = trace.header.get("definition")
+    if name is not None and recorded not in (None, name):
+        sys.stderr.write(f"rs: warning: the trace was recorded from '{recorded}', not "
+                         f"'{name}'\n")
+    digest = trace.header.get("source_sha256")
+    if digest and digest != hashlib.sha256(source.encode()).hexdigest():
+        sys.stderr.write(f"rs: warning: {path} has changed since the trace was recorded "
+                         "(its SHA-256 differs from the trace's source_sha256)\n")
 
 
 def _follows(recorded: Any, trace: Any) -> str:
@@ -273,13 +279,7 @@ def cmd_conform(args: argparse.Namespace) -> int:
     trace = Trace.load(args.trace)
     name = None if args.name == "-" else args.name
     term = trace.header.get("term") if name is None else None
-    if name is not None and trace.header.get("definition") not in (None, name):
-        sys.stderr.write(f"rs: warning: the trace was recorded from "
-                         f"'{trace.header.get('definition')}', not '{name}'\n")
-    recorded = trace.header.get("source_sha256")
-    if recorded and recorded != hashlib.sha256(loaded.source.encode()).hexdigest():
-        sys.stderr.write(f"rs: warning: {args.file} has changed since the trace was "
-                         "recorded (its SHA-256 differs from the trace's source_sha256)\n")
+    _warn_if_other(trace, name, args.file, loaded.source)
     try:
         result = conforms(loaded.program, name, trace, term=term, max_states=args.max_states)
     except RSStaticError as e:

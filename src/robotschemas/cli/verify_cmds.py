@@ -14,7 +14,8 @@ import sys
 from typing import Any
 
 from ..errors import RSError, RSStaticError, RSSyntaxError, Span, render_diagnostic
-from .common import CommandError, at_least_one, emit_json, load, print_diagnostics
+from .common import CommandError, emit_json, importer_options, load, print_diagnostics
+from .semantics_cmds import add_exploration_options
 
 __all__ = ["register"]
 
@@ -35,7 +36,7 @@ def register(sub: Any) -> None:
         description="Check LTL properties (-p) or mu-calculus properties (--mu) of "
         "definition PLAN of FILE, or the properties FILE declares (`property N = PLAN |= "
         "formula`).  Exit 0: all hold; 1: one fails; 2: input error; 3: inconclusive.")
-    p.add_argument("file", help="an RS file")
+    p.add_argument("file", help="an RS file (or a BehaviorTree.CPP .xml tree)")
     p.add_argument("plan", nargs="?", help="the definition to check (default: every "
                    "declared property of FILE)")
     p.add_argument("-p", dest="formulas", action=_Formula, default=[], metavar="FORMULA",
@@ -44,14 +45,7 @@ def register(sub: Any) -> None:
     p.add_argument("--mu", dest="formulas", action=_Formula, metavar="FORMULA",
                    help="a mu-calculus property in mCRL2's notation, e.g. "
                    "'[true*]<true>true' (repeatable)")
-    p.add_argument("--untimed", action="store_true",
-                   help="drop tick: DELAY and RAN may end after any number of steps")
-    p.add_argument("--max-states", type=at_least_one, default=200_000, metavar="N",
-                   help="explore at most N states of the plan (default 200000); beyond "
-                   "them a verdict is inconclusive")
-    p.add_argument("--max-live", type=at_least_one, default=1_000, metavar="N",
-                   help="do not expand states with more than N live instances "
-                   "(default 1000)")
+    add_exploration_options(p)
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.add_argument("--counterexample", metavar="F.json",
                    help="write the first counterexample as a trace (rs run --replay, "
@@ -96,7 +90,7 @@ def _formula_file(i: int, n: int) -> str:
 def cmd_verify(args: argparse.Namespace) -> int:
     from ..verify import verify
 
-    loaded = load(args.file)
+    loaded = load(args.file, options=importer_options(args))
     groups, ordered = _properties(args, loaded)
     sources = {_formula_file(i, len(args.formulas)): text
                for i, (_, text) in enumerate(args.formulas)}

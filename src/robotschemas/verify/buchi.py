@@ -56,7 +56,7 @@ class Automaton:
     def __init__(self, core: Core, formula: int) -> None:
         self.core = core
         self.formula = formula
-        self.untils = sorted(_untils(core, formula))
+        self.untils = sorted(g for g in core.subformulas(formula) if core.nodes[g][0] == "U")
         self._until_bit = {u: 1 << i for i, u in enumerate(self.untils)}
         self.all_marks = (1 << len(self.untils)) - 1
         self.states: list[frozenset[int]] = []
@@ -191,22 +191,3 @@ class Automaton:
         while j < k and marks >> j & 1:
             j += 1
         return j
-
-
-def _untils(core: Core, f: int) -> set[int]:
-    out: set[int] = set()
-    seen: set[int] = set()
-    todo = [f]
-    while todo:
-        g = todo.pop()
-        if g in seen:
-            continue
-        seen.add(g)
-        node = core.nodes[g]
-        if node[0] == "U":
-            out.add(g)
-        if node[0] in ("&", "|", "U", "R"):
-            todo += [int(node[1]), int(node[2])]  # type: ignore[call-overload]
-        elif node[0] == "X":
-            todo.append(int(node[1]))  # type: ignore[call-overload]
-    return out

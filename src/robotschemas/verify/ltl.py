@@ -360,8 +360,8 @@ class Core:
         return all(longest.startswith(p) for p in prefixes) and not any(
             k == "prefix" and longest.startswith(t) for k, t in off)
 
-    def is_safety(self, f: int) -> bool:
-        """Whether every violation of ``f`` is finite: ``f`` has no U (syntactically)."""
+    def subformulas(self, f: int) -> Iterator[int]:
+        """Every subformula of ``f`` (``f`` included), each once."""
         seen: set[int] = set()
         todo = [f]
         while todo:
@@ -369,31 +369,38 @@ class Core:
             if g in seen:
                 continue
             seen.add(g)
+            yield g
             node = self.nodes[g]
-            if node[0] == "U":
-                return False
-            if node[0] in ("&", "|", "R"):
+            if node[0] in ("&", "|", "U", "R"):
                 todo += [int(node[1]), int(node[2])]  # type: ignore[call-overload]
             elif node[0] == "X":
                 todo.append(int(node[1]))  # type: ignore[call-overload]
-        return True
 
-    def show(self, f: int) -> str:
-        """A compact text of ``f`` (for tests and debugging)."""
+    def is_safety(self, f: int) -> bool:
+        """Whether every violation of ``f`` is finite: ``f`` has no U (syntactically)."""
+        return all(self.nodes[g][0] != "U" for g in self.subformulas(f))
+
+    def show(self, f: int, atom: Callable[[int], str] | None = None,
+             ops: Mapping[str, str] | None = None) -> str:
+        """A compact text of ``f`` (for tests and debugging); ``atom`` writes an atom
+        (default: its text), ``ops`` the operators ``& | U R X`` (default: as is), so
+        that another tool's syntax can be written (``bench/_promela_ltl.py``)."""
         node = self.nodes[f]
-        op = node[0]
+        op = str(node[0])
         if op == "T":
             return "true"
         if op == "F":
             return "false"
         if op == "L":
-            text = self.atoms[int(node[1])][1]  # type: ignore[call-overload]
+            i = int(node[1])  # type: ignore[call-overload]
+            text = atom(i) if atom is not None else self.atoms[i][1]
             return text if node[2] else "!" + text
+        sym = (ops or {}).get(op, op)
         if op == "X":
-            return f"X {self.show(int(node[1]))}"  # type: ignore[call-overload]
-        a = self.show(int(node[1]))  # type: ignore[call-overload]
-        b = self.show(int(node[2]))  # type: ignore[call-overload]
-        return f"({a} {op} {b})"
+            return f"{sym} {self.show(int(node[1]), atom, ops)}"  # type: ignore[call-overload]
+        a = self.show(int(node[1]), atom, ops)  # type: ignore[call-overload]
+        b = self.show(int(node[2]), atom, ops)  # type: ignore[call-overload]
+        return f"({a} {sym} {b})"
 
     # -------------------------------------------------------- translation
     def translate(self, f: F.Formula, where: Span = FORMULA) -> int:
