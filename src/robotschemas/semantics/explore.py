@@ -126,49 +126,43 @@ def successors(node: Node, model: Model, *, timed: bool = True,
             for f in ts[1]:
                 push((TAU, (f, slots)))
             return out
-        if head is ENDED:
-            # an ended process takes no step, but what it wrote can still be read
-            for j in range(nin, nports):
-                v = slots[j]
-                if v is not None:
+        ticks: list[State] | tuple[()] = ()
+        # an ended process takes no step, but what it wrote can still be read (below)
+        if head is not ENDED:
+            if check_live and head.live(ts) > live_limit:
+                raise Unexpandable(f"the live-instance bound ({max_live} instances) was "
+                                   "reached")
+            view = {p: v for p, v in zip(ports, slots, strict=True) if v is not None}
+            if uses_exists:
+                alive: set[str] = set()
+                head.alive_schemas(ts, alive)
+                ctx.alive = [frozenset(alive)]
+            try:
+                steps = head.steps(ts, view, ctx)
+                urgent = False
+                for st in steps:
+                    if st[3] != LAZY:
+                        urgent = True
+                        break
+                ticks = head.tick(ts, ctx) if timed and not urgent else ()
+            except ZeroTimeLoop as e:
+                raise RSRuntimeError(e.message) from None
+            except RecursionError:
+                raise Unexpandable(DEEP) from None
+            for label, ns, eff, _ in steps:
+                if eff:
                     ls = list(slots)
-                    ls[j] = None
-                    push((read_label(j, v), (ts, tuple(ls))))
-            return out
-        if check_live and head.live(ts) > live_limit:
-            raise Unexpandable(f"the live-instance bound ({max_live} instances) was "
-                               "reached")
-        view = {p: v for p, v in zip(ports, slots, strict=True) if v is not None}
-        if uses_exists:
-            alive: set[str] = set()
-            head.alive_schemas(ts, alive)
-            ctx.alive = [frozenset(alive)]
-        try:
-            steps = head.steps(ts, view, ctx)
-            urgent = False
-            for st in steps:
-                if st[3] != LAZY:
-                    urgent = True
-                    break
-            ticks = head.tick(ts, ctx) if timed and not urgent else ()
-        except ZeroTimeLoop as e:
-            raise RSRuntimeError(e.message) from None
-        except RecursionError:
-            raise Unexpandable(DEEP) from None
-        for label, ns, eff, _ in steps:
-            if eff:
-                ls = list(slots)
-                for p, v in eff:
-                    ls[port_index[p]] = v
-                push((label, (ns, tuple(ls))))
-            else:
-                push((label, (ns, slots)))
-        for i in range(nin):
-            if slots[i] is None:
-                for v, text in writes[i]:
-                    ls = list(slots)
-                    ls[i] = v
-                    push((text, (ts, tuple(ls))))
+                    for p, v in eff:
+                        ls[port_index[p]] = v
+                    push((label, (ns, tuple(ls))))
+                else:
+                    push((label, (ns, slots)))
+            for i in range(nin):
+                if slots[i] is None:
+                    for v, text in writes[i]:
+                        ls = list(slots)
+                        ls[i] = v
+                        push((text, (ts, tuple(ls))))
         for j in range(nin, nports):
             v = slots[j]
             if v is not None:
