@@ -19,8 +19,8 @@ from dataclasses import dataclass
 from robotschemas.expressions import Value, format_value
 from robotschemas.semantics.lts import ABORT, LTS, OK, RUNNING
 from robotschemas.verify import formula as F
-from robotschemas.verify.ltl import label_value
 from robotschemas.verify.patterns import expand
+from robotschemas.verify.variables import label_value
 
 
 @dataclass(frozen=True)

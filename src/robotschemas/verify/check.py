@@ -42,11 +42,13 @@ from ..syntax import ast as A
 from . import formula as F
 from .buchi import Automaton
 from .counterexample import Counterexample, build
-from .ltl import FORMULA, Core
+from .ltl import Core
 from .mu import MuError, holds_at_initial
 from .parse import parse_ltl, parse_mu
-from .search import Letters, search_liveness, search_safety, zero_time_cycle
+from .search import Letters, search_liveness, search_safety
 from .space import Space, on_the_fly
+from .variables import FORMULA
+from .zeno import zero_time_cycle
 
 __all__ = ["Property", "Report", "Verdict", "ZenoNote", "check_ltl", "declared", "verify"]
 

@@ -39,9 +39,9 @@ from ..semantics.explore import RootState, describe_root
 from ..semantics.lts import ABORT, OK, STATUS_NAMES, TICK
 from ..semantics.sharing import SharedRef
 from .formula import split_label
-from .ltl import label_value
 from .search import Lasso
 from .space import STUTTER, Space
+from .variables import label_value
 
 __all__ = ["CexStep", "Counterexample", "build", "moving", "render_svg_dot", "to_trace"]
 

@@ -38,7 +38,7 @@ from ..errors import RSError
 from ..expressions import Value, format_value
 from ..semantics.lts import ABORT, LTS, OK
 from . import formula as F
-from .ltl import label_value
+from .variables import label_value
 
 __all__ = ["MuError", "evaluate", "holds_at_initial", "with_end_loops"]
 
