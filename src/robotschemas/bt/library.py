@@ -58,7 +58,7 @@ class Library:
                 self.defaults.setdefault(m.group(1), {})[m.group(2)] = m.group(3)
         holders: set[str] = set()
         for st in prog.statements:
-            name = None if isinstance(st, A.PortDecl) else st.head.name
+            name = None if isinstance(st, A.PortDecl | A.PropertyDecl) else st.head.name
             if name in PRELUDE_NAMES:
                 continue  # the importer's own helpers: every program has them
             if isinstance(st, A.SchemaDecl) and (PLACEHOLDER.match(st.head.name)

@@ -49,7 +49,7 @@ def register(sub: Any) -> None:
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.add_argument("--counterexample", metavar="F.json",
                    help="write the first counterexample as a trace (rs run --replay, "
-                   "rs conform take it)")
+                   "rs conform and rs view take it)")
     p.add_argument("--svg", metavar="F.svg", help="draw the first counterexample")
     p.set_defaults(handler=cmd_verify)
 
