@@ -93,3 +93,25 @@ def test_realtime_run(plan: Path, capsys: pytest.CaptureFixture[str]) -> None:
                  "--time-scale", "0.02", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["status"] == "ok" and abs(data["time"] - 3.0) < 0.5
+
+
+def test_conform_json_when_the_end_does_not_match(tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    # a run that ended ok with its output unread: the kernel's environment reads every
+    # output, so as a kernel trace it does not conform; --json says so (the label of
+    # a failure at the end is null)
+    src = tmp_path / "one.rs"
+    src.write_text("port b\nOne = OUT[b, 1]\n")
+    trace = {"format": "robotschemas-trace", "version": 1, "definition": "One",
+             "status": "ok", "time": 0,
+             "events": [{"kind": "stop", "t": 0, "status": "ok", "reason": ""}]}
+    (tmp_path / "t.json").write_text(json.dumps(trace))
+    assert main(["conform", str(src), "One", str(tmp_path / "t.json"), "--json"]) == 1
+    out = json.loads(capsys.readouterr().out)
+    assert out["conforms"] is False and out["failed_at"] == 0 and out["label"] is None
+    # the same run as a counterexample of rs verify: the semantics' environment may
+    # leave the output unread
+    trace["counterexample"] = {"property": "P", "kind": "finite", "prefix": ["tau"],
+                               "cycle": [], "loop_start": None, "steps": []}
+    (tmp_path / "c.json").write_text(json.dumps(trace))
+    assert main(["conform", str(src), "One", str(tmp_path / "c.json")]) == 0

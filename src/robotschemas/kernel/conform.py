@@ -77,7 +77,8 @@ class Conformance:
     def to_json(self) -> dict[str, Any]:
         return {"conforms": self.conforms, "message": self.message, "labels": len(self.labels),
                 "checked": self.checked, "failed_at": self.failed_at,
-                "label": self.labels[self.failed_at] if self.failed_at is not None else None,
+                "label": self.labels[self.failed_at] if self.failed_at is not None
+                and self.failed_at < len(self.labels) else None,
                 "time": self.time, "event": self.event, "possible": self.possible}
 
 
@@ -326,8 +327,10 @@ def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
                            "along this run nest too deeply to explore")
     want = "running" if status in ("running", "stuck") else status
     # the run's environment reads every output as soon as it is written, so at the end
-    # no output waits to be read
-    nout = len(walker.outs)
+    # no output waits to be read; a counterexample of rs verify is a run of the
+    # semantics, whose environment may leave outputs unread (docs/properties.md)
+    eager = not isinstance(trace.header.get("counterexample"), dict)
+    nout = len(walker.outs) if eager else 0
     reached = {_status_of(ts) for ts, slots in current
                if not nout or all(v is None for v in slots[-nout:])}
     if want not in reached:
