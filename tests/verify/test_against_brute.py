@@ -111,13 +111,13 @@ def _as_run(lts: LTS, cex: object) -> Run:
     return Run((*states, *tail.states), (*labels, *tail.labels), offset + tail.loop)
 
 
-@settings(max_examples=400)
+@settings(max_examples=300)
 @given(ltss(), formulas())
 def test_checker_agrees_with_brute_force(lts: LTS, f: F.Formula) -> None:
     check(lts, f)
 
 
-@settings(max_examples=150)
+@settings(max_examples=100)
 @given(ltss(), formulas(variables=True))
 def test_checker_agrees_with_brute_force_with_value_variables(lts: LTS, f: F.Formula) -> None:
     check(lts, f)

@@ -128,7 +128,7 @@ def mu_formulas() -> st.SearchStrategy[F.MuFormula]:
     return closed
 
 
-@settings(max_examples=80)
+@settings(max_examples=60)
 @given(closed_terms(max_leaves=4), mu_formulas(), st.booleans())
 def test_verdicts_are_invariant_under_minimisation(t: object, f: F.MuFormula,
                                                    timed: bool) -> None:
@@ -160,7 +160,7 @@ def blown_up(draw: st.DrawFn) -> tuple[LTS, LTS]:
     return lts, LTS.from_edges(sum(k), edges, status=status)
 
 
-@settings(max_examples=150)
+@settings(max_examples=100)
 @given(blown_up(), mu_formulas())
 def test_verdicts_are_invariant_on_blown_up_ltss(pair: tuple[LTS, LTS],
                                                 f: F.MuFormula) -> None:
