@@ -12,6 +12,7 @@ Examples
 from __future__ import annotations
 
 import hashlib
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -52,6 +53,10 @@ class RunResult:
     tasks_alive: int = 0
     world: Any = None  # the run's simulated world (see robotschemas.kernel.world)
     task_ends: dict[str, float] = field(default_factory=dict)  # task -> when it finished
+    #: tasks that ignored their cancellation and outlived the run's grace period
+    left_behind: list[str] = field(default_factory=list)
+    #: tasks a schema started (not the kernel) that were still running at the end
+    stray_tasks: list[str] = field(default_factory=list)
 
     @property
     def events(self) -> int:
@@ -69,6 +74,8 @@ class RunResult:
             "reason": self.reason,
             "waiting": list(self.waiting),
             "errors": list(self.errors),
+            "left_behind": list(self.left_behind),
+            "stray_tasks": list(self.stray_tasks),
         }
 
 
@@ -83,7 +90,8 @@ def parse_input(text: str, constants: Mapping[str, Value] | None = None
     """``"PORT=VALUE@TIME"`` (``@TIME`` optional: 0) as ``(port, value, time)``.
 
     VALUE is an RS expression (``3``, ``2.5``, ``true``, ``"text"``, ``red``); a bare word
-    that is not a constant is taken as a string.
+    that is not a constant is taken as a string.  TIME is a finite number >= 0
+    (``inf``, ``nan`` and ``1e400`` are refused).
 
     >>> parse_input("s=1.5@2"), parse_input("b=true"), parse_input('m="cup"@0.5')
     (('s', 1.5, 2.0), ('b', True, 0.0), ('m', 'cup', 0.5))
@@ -99,12 +107,16 @@ def parse_input(text: str, constants: Mapping[str, Value] | None = None
     except ValueError:
         raise RSError(f"bad input {text!r}: the time {time_text!r} is not a number") \
             from None
+    if not math.isfinite(t):
+        raise RSError(f"bad input {text!r}: the time must be a finite number, not "
+                      f"{time_text.strip()!r}")
     if t < 0:
         raise RSError(f"bad input {text!r}: the time must not be negative")
     try:
         expr = parse_expr(value_text, "<input>")
-    except RSSyntaxError:
-        raise RSError(f"bad input {text!r}: {value_text!r} is not a value") from None
+    except RSSyntaxError as e:
+        raise RSError(f"bad input {text!r}: {value_text!r} is not a value ({e.message})") \
+            from None
     if isinstance(expr, A.Var) and expr.name not in (constants or {}) \
             and expr.name not in ("pi", "e"):
         return port, expr.name, t
@@ -155,8 +167,10 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     """
     if (name is None) == (term is None):
         raise RSError("give either a definition name or a term")
-    if time_scale <= 0:
-        raise RSError("the time scale must be positive")
+    _check_number("the time scale", time_scale, positive=True)
+    _check_number("the mean delay of RAN", ran_mean)
+    if until is not None:
+        _check_number("the stop time (until)", until)
     text = program if isinstance(program, str) else source
     prog = read_source(file or "<input>", program, options).program \
         if isinstance(program, str) else program
@@ -167,6 +181,9 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     for item in inputs:
         port, value, t = parse_input(item, model.enum_constants) if isinstance(item, str) \
             else item
+        _check_number(f"the time of input {port!r}", t)
+        if isinstance(value, float) and not math.isfinite(value):
+            raise RSError(f"input {port}={value}: the value must be a finite number")
         if port not in plan.ins:
             have = ", ".join(plan.ins) or "none"
             kind = "an output" if port in plan.outs else "not a port"
@@ -215,7 +232,8 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
         errors=[{"id": i, "message": m} for i, m in k.errors],
         reason=k.reason, seed=seed, warnings=list(plan.warnings),
         tasks_created=k.tasks_created, tasks_alive=len(k.live_tasks), world=k.world,
-        task_ends=dict(k.task_ends))
+        task_ends=dict(k.task_ends), left_behind=list(k.left_behind),
+        stray_tasks=list(k.stray_tasks))
 
 
 def run_file(path: str | Path, name: str | None = None, **options: Any) -> RunResult:
@@ -227,6 +245,17 @@ def run_file(path: str | Path, name: str | None = None, **options: Any) -> RunRe
     except OSError as e:
         raise RSError(f"cannot read {path}: {e.strerror}") from None
     return run(text, name, file=str(path), **options)
+
+
+def _check_number(what: str, value: float, positive: bool = False) -> None:
+    """Refuse a number that is not finite, negative, or (``positive``) zero."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise RSError(f"{what} must be a number, not {type(value).__name__}")
+    if not math.isfinite(value):
+        raise RSError(f"{what} must be a finite number, not {value}")
+    if value < 0 or (positive and value == 0):
+        raise RSError(f"{what} must be {'positive' if positive else 'at least 0'}, "
+                      f"not {value:g}")
 
 
 def _schema_set(schemas: Schemas) -> SchemaSet:

@@ -1,10 +1,10 @@
 """Parse RS text into the AST of :mod:`robotschemas.syntax.ast`.
 
 The grammar is ``grammar.lark`` (LALR(1), one file).  A post-lexer decides which line
-ends end a statement (SPEC section 2): a line end is ignored inside brackets, after a
-binary operator or a comma, and before a line that starts with a process operator or
-with ``connect`` / ``expose``.  Every failure is an :class:`RSSyntaxError` with a span;
-lark's own exception types never escape.
+ends end a statement (``docs/language.md`` section 2): a line end is ignored inside
+brackets, after a binary operator or a comma, and before a line that starts with a
+process operator or with ``connect`` / ``expose``.  Every failure is an
+:class:`RSSyntaxError` with a span; lark's own exception types never escape.
 
 Examples
 --------
@@ -22,16 +22,19 @@ import gc
 import threading
 from collections.abc import Iterator
 from functools import lru_cache
-from importlib import resources
-from typing import Any, cast
-
-from lark import Lark, Token
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 from ..errors import RSSyntaxError, Span
 from . import ast as A
-from ._build import Builder, tok_span
+from ._build import Builder, Tok, tok_span
 from ._fast import FastParser, Unparsed
+
+if TYPE_CHECKING:  # lark is imported only to build tables or to explain an error
+    from lark import Lark
+    from lark.exceptions import UnexpectedInput, UnexpectedToken
+
+Token = Tok  # lark's tokens are ``str`` with the same attributes as ours
 
 __all__ = ["grammar_text", "parse_expr", "parse_program", "parse_term"]
 
@@ -67,7 +70,7 @@ _FRIENDLY = {
 
 def grammar_text() -> str:
     """The text of ``grammar.lark`` (the single source of truth for the notation)."""
-    return resources.files(__package__).joinpath("grammar.lark").read_text(encoding="utf-8")
+    return Path(__file__).with_name("grammar.lark").read_text(encoding="utf-8")
 
 
 class _LineEnds:
@@ -101,7 +104,10 @@ class _LineEnds:
 
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
-    """The LALR(1) parser; the AST is built by :class:`Builder` as rules are reduced."""
+    """lark's LALR(1) parser; the AST is built by :class:`Builder` as rules are reduced.
+    Built on first need (an error to explain, or stale stored tables)."""
+    from lark import Lark
+
     return Lark(
         grammar_text(),
         parser="lalr",
@@ -117,8 +123,15 @@ def _parser() -> Lark:
 
 @lru_cache(maxsize=1)
 def _fast() -> FastParser:
-    """The same tables, driven by a leaner loop (see ``_fast.py``)."""
-    return FastParser(_parser(), _CONTINUE_AFTER, _CONTINUE_BEFORE, _BRACKET_OPEN,
+    """The same tables, driven by a leaner loop (see ``_fast.py``): the stored tables
+    when ``grammar.lark`` has not changed since they were made, else lark's."""
+    from . import _tables
+
+    grammar = grammar_text()
+    tables = _tables.load(grammar)
+    if tables is None:
+        tables = _tables.from_lark(_parser(), grammar)
+    return FastParser(tables, _BUILDER, _CONTINUE_AFTER, _CONTINUE_BEFORE, _BRACKET_OPEN,
                       _BRACKET_CLOSE)
 
 
@@ -156,6 +169,8 @@ def _acceptable(err: UnexpectedToken) -> set[str]:
 
 
 def _convert_error(err: UnexpectedInput, file: str, text: str) -> RSSyntaxError:
+    from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
+
     if isinstance(err, UnexpectedToken):
         tok = err.token
         err.expected = _acceptable(err)
@@ -166,6 +181,13 @@ def _convert_error(err: UnexpectedInput, file: str, text: str) -> RSSyntaxError:
         span = tok_span(file, tok)
         if tok.type == "_NL":
             span = Span(file, span.line, span.col, span.line, span.col + 1)
+        joined = _joined_by_operator(text, tok)
+        if joined is not None:
+            op, line = joined
+            where = "the previous line" if line == span.line - 1 else f"line {line}"
+            return RSSyntaxError(
+                f"unexpected {_describe(tok)}: {where} ends with the operator '{op}', "
+                "which continues its statement onto this line", span)
         return RSSyntaxError(f"unexpected {_describe(tok)}" + _friendly(err.expected), span)
     if isinstance(err, UnexpectedCharacters):
         line, col = err.line, err.column
@@ -178,6 +200,39 @@ def _convert_error(err: UnexpectedInput, file: str, text: str) -> RSSyntaxError:
         span = Span(file, len(lines), len(lines[-1]) + 1, len(lines), len(lines[-1]) + 2)
         return RSSyntaxError("unexpected end of input" + _friendly(set(err.expected)), span)
     return RSSyntaxError(str(err), Span(file, 1, 1, 1, 2))
+
+
+def _joined_by_operator(text: str, bad: Token) -> tuple[str, int] | None:
+    """The operator that ends the line before ``bad``'s line (and that line's number),
+    when that operator (outside brackets) joined the lines into one statement.
+
+    ``T = A ;`` followed by ``U = A`` reads as ``T = A ; U = A`` and fails at the second
+    ``=``: the mistake is on the line before.
+    """
+    if bad.type in ("_NL", "$END") or not bad.line:
+        return None
+    before: list[Token] = []
+    depth = 0
+    try:
+        for tok in _fast().tokens(text, lambda _: None):
+            if tok.type == "$END" or (tok.start_pos or 0) >= (bad.start_pos or 0):
+                break
+            if tok.type == "_NL":
+                continue
+            if tok.type in _BRACKET_OPEN:
+                depth += 1
+            elif tok.type in _BRACKET_CLOSE:
+                depth = max(0, depth - 1)
+            before.append(tok)
+    except Unparsed:
+        return None
+    on_line = [t for t in before if t.line == bad.line]
+    first = on_line[0] if on_line else bad
+    earlier = [t for t in before if t.line is not None and t.line < bad.line]
+    if depth or not earlier or first.type in _CONTINUE_BEFORE:
+        return None
+    last = earlier[-1]
+    return (str(last), last.line or 0) if last.type in _CONTINUE_AFTER else None
 
 
 _LOCK = threading.Lock()
@@ -200,21 +255,19 @@ def _lines(text: str) -> list[str]:
 
 def _run(text: str, file: str, start: str) -> tuple[Any, list[A.Comment], frozenset[int]]:
     with _LOCK:  # the builder and the comment list are shared by every parse
-        parser = _parser()
+        fast = _fast()
         _BUILDER.reset(file)
         _COMMENTS.clear()
         collecting = gc.isenabled()
         gc.disable()  # the parse allocates only acyclic objects: no cycles to collect
         try:
             try:
-                result = _fast().parse(text, start, _COMMENTS.append)
+                result = fast.parse(text, start, _COMMENTS.append)
             except Unparsed:
                 # the fast driver found something wrong: let lark's own parser say what
                 _BUILDER.reset(file)
                 _COMMENTS.clear()
-                result = parser.parse(text, start=start)
-        except UnexpectedInput as err:
-            raise _convert_error(err, file, text) from None
+                result = _lark_parse(text, file, start)
         finally:
             if collecting:
                 gc.enable()
@@ -231,12 +284,28 @@ def _run(text: str, file: str, start: str) -> tuple[Any, list[A.Comment], frozen
     return result, kept, blanks
 
 
+def _lark_parse(text: str, file: str, start: str) -> Any:
+    """Parse with lark's own driver; its errors become located :class:`RSSyntaxError`."""
+    from lark.exceptions import UnexpectedInput
+
+    parser = _parser()
+    try:
+        return parser.parse(text, start=start)
+    except UnexpectedInput as err:
+        raise _convert_error(err, file, text) from None
+
+
 def _check_text(text: object, file: str) -> str:
+    """``text`` without a leading byte-order mark; a located error for a NUL."""
     if not isinstance(text, str):
         raise TypeError(f"text must be a str, not {type(text).__name__}")
-    if "\x00" in text:
-        line = text[: text.index("\x00")].count("\n") + 1
-        raise RSSyntaxError("the input contains a NUL character", Span(file, line, 1, line, 2))
+    text = text.removeprefix("\ufeff")
+    at = text.find("\x00")
+    if at >= 0:
+        line = text.count("\n", 0, at) + 1
+        col = at - (text.rfind("\n", 0, at) + 1) + 1
+        raise RSSyntaxError("the input contains a NUL character",
+                            Span(file, line, col, line, col + 1))
     return text
 
 
