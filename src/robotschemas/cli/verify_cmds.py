@@ -14,7 +14,7 @@ import sys
 from typing import Any
 
 from ..errors import RSError, RSStaticError, RSSyntaxError, Span, render_diagnostic
-from .common import CommandError, emit_json, importer_options, load, print_diagnostics
+from .common import UNDECIDED, CommandError, emit_json, importer_options, load, print_diagnostics
 from .semantics_cmds import add_exploration_options
 
 __all__ = ["register"]
@@ -134,7 +134,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
     if any(v.holds is False for _, _, v in verdicts):
         return 1
     if any(v.holds is None for _, _, v in verdicts):
-        return 3
+        return UNDECIDED
     return 0
 
 
