@@ -31,6 +31,7 @@ from .automaton_check import check_automaton
 from .guards import check_guarded
 from .interface import concurrent_parts, is_concurrent, term_interface
 from .model import Model, SchemaInfo, build_model
+from .property_check import check_properties
 
 __all__ = ["CheckResult", "bound_names", "check_program", "nesting_depth"]
 
@@ -82,7 +83,7 @@ def _too_deep(program: A.Program) -> Diagnostic:
         return Diagnostic("error", message)
     depth, stmt = max(((nesting_depth(s), s) for s in program.statements),
                       key=lambda pair: pair[0])
-    if isinstance(stmt, A.PortDecl):
+    if isinstance(stmt, A.PortDecl | A.PropertyDecl):
         return Diagnostic("error", message, stmt.span)
     return Diagnostic("error", f"{message}: '{stmt.head.name}' nests {depth:,} levels "
                       "deep (write it as several definitions)", stmt.head.span)
@@ -148,6 +149,8 @@ def _check(program: A.Program) -> CheckResult:
             if info is not None and info.statement is stmt:
                 diags.extend(check_automaton(stmt, model))
     diags.extend(check_guarded(model))
+    if any(isinstance(s, A.PropertyDecl) for s in program.statements):
+        diags.extend(check_properties(program, model))
     diags.sort(key=lambda d: (d.span.line, d.span.col))
     return CheckResult(model, _dedupe(diags))
 
