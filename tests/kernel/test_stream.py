@@ -124,7 +124,7 @@ def test_a_quiet_trace_cannot_be_checked_nor_drawn(tmp_path: Path,
     plan.write_text(RELAY)
     assert main(["run", str(plan), "Relay", "--trace", "off", "--timeline",
                  str(tmp_path / "t.svg")]) == 2
-    assert "--timeline draws every event" in capsys.readouterr().err
+    assert "--timeline needs every event" in capsys.readouterr().err
     assert main(["run", str(plan), "Relay", "--input", "a=1@1", "--trace", "off",
                  "--json"]) == 1
     data = json.loads(capsys.readouterr().out)
