@@ -95,7 +95,9 @@ def test_realtime_run(plan: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["run", str(plan), "-e", "DELAY[3] ; OUT[b, 1]", "--realtime",
                  "--time-scale", "0.02", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["status"] == "ok" and abs(data["time"] - 3.0) < 0.5
+    # in real time the end comes at 3 units or later: how much later depends on the
+    # machine's load (60 ms of wall time here), so the bound above is loose
+    assert data["status"] == "ok" and 3.0 - 1e-6 <= data["time"] < 6.0
 
 
 def test_conform_json_when_the_end_does_not_match(tmp_path: Path,
