@@ -29,6 +29,9 @@ from .common import (
 
 __all__ = ["register"]
 
+#: how many errors and notes the text report shows (--json and --trace have them all)
+MAX_SHOWN = 20
+
 
 def register(sub: Any) -> None:
     p = sub.add_parser("run", help="run a plan in the kernel (virtual time by default)",
@@ -65,6 +68,9 @@ def register(sub: Any) -> None:
                    help="with --serve: the port (default: any free one)")
     p.add_argument("--serve-for", type=non_negative, metavar="S",
                    help="with --serve: stop serving S seconds after the run ends")
+    p.add_argument("--log", action="store_true",
+                   help="print every event as a line as it happens (kernel time and wall "
+                   "time; on stderr with --json)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_importer_options(p)
     p.set_defaults(handler=cmd_run)
@@ -103,16 +109,21 @@ def cmd_run(args: argparse.Namespace) -> int:
     live: Any = None
     if args.serve:
         live = _live_server(args, loaded)
-    elif args.realtime and not args.json and sys.stderr.isatty():
+    elif args.realtime and not args.json and not args.log and sys.stderr.isatty():
         from ..kernel._live import LiveView
 
         live = LiveView()
+    observer = live
+    if args.log:
+        from ..kernel._log import EventLog, Observers
+
+        observer = Observers(live, EventLog(sys.stderr if args.json else sys.stdout))
     try:
         result = run(loaded.program, args.name, term=args.expr, schemas=schemas,
                      seed=args.seed, until=args.until, realtime=args.realtime,
                      time_scale=args.time_scale, inputs=args.input,
                      ran_mean=args.ran_mean, max_events=args.max_events, file=loaded.path,
-                     source=loaded.source, observer=live)
+                     source=loaded.source, observer=observer)
     except RSStaticError as e:
         if args.serve:
             live.close()
@@ -144,6 +155,14 @@ def cmd_run(args: argparse.Namespace) -> int:
         wrote.append(f"timeline {args.timeline}")
     for w in result.warnings:
         sys.stderr.write(f"rs: warning: {w}\n")
+    for task in result.left_behind:
+        sys.stderr.write(f"rs: warning: {task} ignored its cancellation and was still "
+                         "running after the run ended; it was left behind\n")
+    for task in result.stray_tasks:
+        if task not in result.left_behind:
+            sys.stderr.write(f"rs: warning: {task} was still running when the run ended "
+                             "(a task a schema started and did not wait for); it was "
+                             "cancelled\n")
     if args.json:
         emit_json(result.to_json())
     else:
@@ -184,11 +203,13 @@ def _live_server(args: argparse.Namespace, loaded: Any) -> Any:
 
 
 def _print_run(args: argparse.Namespace, r: Any, wrote: list[str]) -> None:
+    from ..kernel._why import part_text
+
     what = args.name or "the term"
     clock = f"real time, {args.time_scale:g} s per unit" if args.realtime else "virtual time"
     out = [f"{what}: {r.status} at t={r.time:g} (seed {r.seed}, {clock}, {r.events} events)"]
     if r.reason and r.reason != "until":
-        out.append(f"  stopped: {r.reason}")
+        out.append(f"  {'why' if r.cause is not None else 'stopped'}: {r.reason}")
     if r.bindings:
         out.append("  bindings: " + ", ".join(f"{k}={format_value(v)}"
                                               for k, v in sorted(r.bindings.items())))
@@ -197,8 +218,17 @@ def _print_run(args: argparse.Namespace, r: Any, wrote: list[str]) -> None:
         out.append("  outputs: " + ", ".join(
             f"{o['port']}!{format_value(o['value'])}@{o['time']:g}" for o in shown)
             + (f" ... ({len(r.outputs)} in all)" if len(r.outputs) > len(shown) else ""))
-    for e in r.errors:
-        out.append(f"  error in instance {e['id']}: {e['message']}")
+    for e in r.errors[:MAX_SHOWN]:
+        who = f" in {part_text(e['who'])}" if e["who"] is not None else ""
+        out.append(f"  error{who} at t={e['time']:g}: {e['message']}")
+    if len(r.errors) > MAX_SHOWN:
+        out.append(f"  ... ({len(r.errors)} errors in all: --json or --trace has them)")
+    for n in r.notes[:MAX_SHOWN]:
+        who = f" from {part_text(n['who'])}" if n["who"] is not None else \
+            " from the environment"
+        out.append(f"  note{who} at t={n['time']:g}: {n['message']}")
+    if len(r.notes) > MAX_SHOWN:
+        out.append(f"  ... ({len(r.notes)} notes in all: --json or --trace has them)")
     if r.status == "stuck":
         out.append("  nothing can happen any more; waiting:")
         for w in r.waiting[:30]:

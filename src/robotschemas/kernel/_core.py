@@ -247,10 +247,13 @@ class Proc(Watcher):
     """One activation of a lowered term (see the module doc for the invariants)."""
 
     __slots__ = (
+        "aborted_part",
         "binds",
         "bp",
         "cx",
         "depth",
+        "ended_at",
+        "ended_part",
         "env",
         "id",
         "parent",
@@ -275,6 +278,11 @@ class Proc(Watcher):
         self.id = 0  # > 0 for processes recorded in the trace (instances, primitives)
         #: the process that took this one's place while it was starting (a handover)
         self.stand_in: Proc | None = None
+        #: why it ended (``_why``): the last of its parts that ended by itself, and the
+        #: last that ended abort; set by the parts' :meth:`end`, never by a kill
+        self.ended_part: Proc | None = None
+        self.aborted_part: Proc | None = None
+        self.ended_at = 0.0
 
     # ---------------------------------------------------------------- protocol
     def start(self) -> None:
@@ -314,6 +322,14 @@ class Proc(Watcher):
         self.binds = binds
         self.release()
         k = self.cx.k
+        self.ended_at = k.now()
+        parent = self.parent
+        if isinstance(parent, Proc):  # (the kernel and a shared SI's table are not)
+            parent.ended_part = self
+            if status != OK:
+                parent.aborted_part = self
+        if cause == "error":  # its own error decided, none of its parts
+            self.ended_part = self.aborted_part = None
         if self.id:
             k.record_end(self, cause)
         if not self.starting:

@@ -22,6 +22,7 @@ import contextlib
 import gc
 import random
 import traceback
+import weakref
 from collections import deque
 from collections.abc import Coroutine, Sequence
 from typing import Any
@@ -39,6 +40,7 @@ from ._settle import Settling
 from ._stepping import Feeder, OutputReader, Stepping
 from ._stuck import collect_waits
 from ._trace import STOP
+from ._why import explain
 from .api import SchemaSet
 
 __all__ = ["CANCEL_GRACE", "Kernel"]
@@ -81,6 +83,8 @@ class Kernel(Settling, Recording, Stepping):
         self._counted = (0, 0)  # (events, position) counted so far in ``trace``
         self.outputs: list[tuple[str, Value, float]] = []
         self.errors: list[tuple[int, str]] = []
+        self.said: list[tuple[str, float, int, str, dict[str, Any] | None]] = []
+        self._whos: dict[int, dict[str, Any]] = {}
         self.steps = 0
         self.steps_mark = 0
         self.zdepth = 0
@@ -95,6 +99,9 @@ class Kernel(Settling, Recording, Stepping):
         self.envs: list[EnvironmentContext] = []
         self.live_tasks: set[asyncio.Task[Any]] = set()
         self._labels: dict[asyncio.Task[Any], str] = {}  # task -> what a user calls it
+        #: task -> the task that started it (weakly: finished tasks are not kept)
+        self._starters: weakref.WeakKeyDictionary[asyncio.Task[Any], asyncio.Task[Any]] = \
+            weakref.WeakKeyDictionary()
         self._abandoned: set[asyncio.Task[Any]] = set()
         self.tasks_created = 0
         self.task_ends: dict[str, float] = {}  # task name -> when it finished
@@ -105,6 +112,10 @@ class Kernel(Settling, Recording, Stepping):
         self.world: Any = None
         self.top: dict[str, Slot] = {}
         self.root: Proc | None = None
+        #: the process whose own end ended the run (None: stopped, stuck, interrupted),
+        #: and the chain of ends that decided its status (``_why.explain``)
+        self.decider: Proc | None = None
+        self.cause: dict[str, Any] | None = None
         self._victims: list[list[int]] = []
         self._timers: list[asyncio.TimerHandle] = []
         self.feeders: dict[str, Feeder] = {}
@@ -117,6 +128,7 @@ class Kernel(Settling, Recording, Stepping):
         (Ctrl-C: status ``interrupted``, with everything recorded so far)."""
         loop, selector = make_loop(not self.realtime)
         self.loop = loop
+        loop.set_task_factory(self._new_task)
         self.clock = Clock(loop, selector, not self.realtime, self.time_scale, self.until)
         # virtual time is exact at every event (ticks are processed as time jumps)
         self.now = loop.time if not self.realtime else self.clock.now  # type: ignore[method-assign]
@@ -165,7 +177,7 @@ class Kernel(Settling, Recording, Stepping):
         self.root = spawn(plan.root, self, self.top, dict(self.base_env), cx)
         self.settle()
         if self.root.status:
-            self._finish_run(STATUS_TEXT[self.root.status])
+            self.child_ended(self.root)
         if not self.finished:
             for port, value, t in self.inputs:
                 if t <= 0:
@@ -201,6 +213,30 @@ class Kernel(Settling, Recording, Stepping):
         task.add_done_callback(self._task_done)
         return task
 
+    def _new_task(self, loop: asyncio.AbstractEventLoop, coro: Any, **kw: Any
+                  ) -> asyncio.Task[Any]:
+        """The loop's task factory: it remembers which task started each task, so that a
+        task a schema leaves running is reported with the schema's name."""
+        task = asyncio.Task(coro, loop=loop, **kw)
+        starter = asyncio.current_task(loop)
+        if starter is not None:
+            self._starters[task] = starter
+        return task
+
+    def _task_label(self, task: asyncio.Task[Any]) -> str:
+        """How reports name a task: the kernel's name for its own, else the task, what
+        it runs and which task started it."""
+        label = self._labels.get(task)
+        if label is not None:
+            return label
+        coro = task.get_coro()
+        what = getattr(coro, "__qualname__", None) or type(coro).__name__
+        text = f"task {task.get_name()} (running {what}())"
+        starter = self._starters.get(task)
+        if starter is not None:
+            text += f", started by {self._labels.get(starter, starter.get_name())}"
+        return text
+
     def _task_done(self, task: asyncio.Task[Any]) -> None:
         self.live_tasks.discard(task)
         self.task_ends[task.get_name()] = self.loop.time() if not self.realtime \
@@ -219,7 +255,7 @@ class Kernel(Settling, Recording, Stepping):
         me = asyncio.current_task()
         ours = set(self.live_tasks)
         tasks = {t for t in asyncio.all_tasks(self.loop) if t is not me and not t.done()}
-        self.stray_tasks = sorted(t.get_name() for t in tasks - ours)
+        self.stray_tasks = sorted(self._task_label(t) for t in tasks - ours)
         for t in tasks:
             t.cancel()
         if not tasks:
@@ -228,7 +264,7 @@ class Kernel(Settling, Recording, Stepping):
         for t in left:
             t.cancel()  # once more, and then it is left behind
         self._abandoned = set(left)
-        self.left_behind = sorted(self._labels.get(t, t.get_name()) for t in left)
+        self.left_behind = sorted(self._task_label(t) for t in left)
 
     def _loop_error(self, loop: asyncio.AbstractEventLoop, context: dict[str, Any]) -> None:
         """The loop's exception handler: a task left behind that is destroyed when the
@@ -248,9 +284,11 @@ class Kernel(Settling, Recording, Stepping):
     # --------------------------------------------------------------- ending
     def children_ended(self, children: list[Proc]) -> None:
         """The root ended by itself: the run is over."""
-        self._finish_run(STATUS_TEXT[children[0].status])
+        self.child_ended(children[0])
 
     def child_ended(self, child: Proc) -> None:
+        if not self.finished:
+            self.decider = child  # where ``_why`` starts to say why the run ended
         self._finish_run(STATUS_TEXT[child.status])
 
     def replace_child(self, old: Proc, new: Proc) -> None:
@@ -262,6 +300,8 @@ class Kernel(Settling, Recording, Stepping):
         if self.finished:
             return
         self.end_time = self.now()
+        if self.decider is not None and not reason:
+            reason, self.cause = explain(self.decider, self.errors, self.last_error)
         self.status = status
         self.reason = reason
         root = self.root
@@ -275,7 +315,10 @@ class Kernel(Settling, Recording, Stepping):
         self.finished = True
         for r in self._readers:  # outputs written in the last step are read before the stop
             r.step()
-        self.trace.extend((STOP, self.end_time, status, reason))
+        if self.cut_to_bound():  # never more than max_events events, the stop included
+            self.status, self.waiting = "running", []
+            self.reason = f"event limit: {self.max_events} events"
+        self.trace.extend((STOP, self.end_time, self.status, self.reason))
         for h in self._timers:
             h.cancel()
         if not self.done.done():

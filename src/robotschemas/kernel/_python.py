@@ -23,7 +23,7 @@ from ..errors import RSError
 from ..expressions import Value
 from ._core import ABORT, EMPTY, OK, Binds, EnvironmentServices, KernelServices, Proc, Slot, Watcher
 from ._leaves import pointer
-from ._operators import begin_instance
+from ._operators import begin_instance, instance_label
 from .api import Abort
 
 __all__ = ["EnvironmentContext", "PyProc", "SchemaContext", "rs_value"]
@@ -349,12 +349,13 @@ class EnvironmentContext(_Base):
 class PyProc(Proc):
     """An instance of a Python basic schema: one asyncio task."""
 
-    __slots__ = ("ctx", "params", "results", "task")
+    __slots__ = ("ctx", "params", "results", "said", "task")
 
     def start(self) -> None:
         bp = self.bp
         k = self.cx.k
         self.task: asyncio.Task[None] | None = None
+        self.said = ""  # why it ended, in its own words (``Abort``, an exception)
         self.results: dict[str, Value] = {}
         self.params: dict[str, Value] = {}
         params = begin_instance(self)
@@ -363,7 +364,8 @@ class PyProc(Proc):
         self.params = params
         self.ctx = SchemaContext(self)
         self.task = k.spawn_task(self._main(), f"{bp.schema}#{self.id}",
-                                 f"schema {bp.schema} (instance #{self.id})")
+                                 f"{instance_label(bp.schema, params)} (schema "
+                                 f"{bp.schema}, instance {self.id})")
 
     async def _main(self) -> None:
         k = self.cx.k
@@ -372,6 +374,7 @@ class PyProc(Proc):
             ret = await impl.fn(self.ctx, **self.params)
         except Abort as e:
             if e.args and e.args[0]:
+                self.said = str(e.args[0])
                 k.record_note(self, f"abort: {e.args[0]}")
             self._finish(ABORT, "abort")
         except asyncio.CancelledError:
@@ -398,6 +401,7 @@ class PyProc(Proc):
     def _fail(self, message: str) -> None:
         """The schema failed: record the error with its traceback; abort the SI."""
         if not self.status:
+            self.said = message
             self.cx.k.record_error(self, message, traceback.format_exc())
             self._finish(ABORT, "error")
 

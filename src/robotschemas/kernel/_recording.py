@@ -13,7 +13,8 @@ from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
 
 from ._core import STATUS_TEXT, Proc
-from ._trace import CREATE, END, ERROR, KILL, MIN_WIDTH, NOTE, count_events
+from ._trace import CREATE, END, ERROR, KILL, MIN_WIDTH, NOTE, OUTPUT, WIDTH, count_events
+from ._why import describe_part
 
 __all__ = ["Recording"]
 
@@ -24,10 +25,17 @@ class Recording:
     trace: list[Any]
     next_id: int
     errors: list[tuple[int, str]]
+    outputs: list[Any]
     max_events: int | None
     finished: bool
     _counted: tuple[int, int]
     _victims: list[list[int]]
+    #: the last error recorded and the process it ended (what ``_why`` quotes)
+    last_error: tuple[Any, str] | None = None
+    #: the notes and errors, as ``(kind, time, id, message, who)`` (``who``: the process
+    #: as ``_why.describe_part`` names it, None for an environment), for the report
+    said: list[tuple[str, float, int, str, dict[str, Any] | None]]
+    _whos: dict[int, dict[str, Any]]
 
     if TYPE_CHECKING:  # provided by the kernel or another of its parts
         def now(self) -> float:
@@ -70,17 +78,73 @@ class Recording:
 
     def record_error(self, proc: Proc | None, message: str, tb: str | None = None) -> None:
         pid = proc.id if proc is not None else 0
+        t = self.now()
         self.errors.append((pid, message))
-        self.trace.extend((ERROR, self.now(), pid, message, tb))
+        self.last_error = (proc, message)
+        self.said.append((ERROR, t, pid, message, self._who(proc)))
+        self.trace.extend((ERROR, t, pid, message, tb))
 
     def record_note(self, proc: Proc | None, message: str) -> None:
-        self.trace.extend((NOTE, self.now(), proc.id if proc is not None else 0, message))
+        pid = proc.id if proc is not None else 0
+        t = self.now()
+        self.said.append((NOTE, t, pid, message, self._who(proc)))
+        self.trace.extend((NOTE, t, pid, message))
+
+    def _who(self, proc: Proc | None) -> dict[str, Any] | None:
+        if proc is None:
+            return None
+        if not proc.id:  # an operator
+            return describe_part(proc)
+        who = self._whos.get(proc.id)
+        if who is None:
+            who = self._whos[proc.id] = describe_part(proc)
+        return who
 
     def _check_events(self) -> None:
+        """The event bound: once a step has recorded ``max_events`` events or more, the
+        run stops, and :meth:`cut_to_bound` keeps the first ``max_events - 1`` of them
+        (the ``stop`` event is the last one)."""
         assert self.max_events is not None
-        if len(self.trace) > MIN_WIDTH * self.max_events and not self.finished \
-                and self.events_so_far() > self.max_events:
-            self._finish_run("running", f"event limit: more than {self.max_events} events")
+        if len(self.trace) >= MIN_WIDTH * self.max_events and not self.finished:
+            below = self._counted  # fewer than max_events events: where the cut starts
+            if self.events_so_far() >= self.max_events:
+                self._counted = below
+                self._finish_run("running", f"event limit: {self.max_events} events")
+
+    def cut_to_bound(self) -> bool:
+        """Keep only the first ``max_events - 1`` events (the run's ``stop`` comes
+        next); whether any were cut.  What the cut events recorded in the run's
+        outputs and errors goes with them."""
+        if self.max_events is None:
+            return False
+        keep = self.max_events - 1
+        count, pos = self._counted
+        if count > keep:
+            count, pos = 0, 0
+        trace = self.trace
+        n = len(trace)
+        while pos < n and count < keep:
+            pos += WIDTH[trace[pos]]
+            count += 1
+        if pos >= n:
+            return False
+        outputs = errors = notes = 0
+        i = pos
+        while i < n:
+            kind = trace[i]
+            outputs += kind == OUTPUT
+            errors += kind == ERROR
+            notes += kind == NOTE
+            i += WIDTH[kind]
+        del trace[pos:]
+        self._counted = (count, pos)
+        if outputs:
+            del self.outputs[len(self.outputs) - outputs:]
+        if errors:
+            del self.errors[len(self.errors) - errors:]
+        if errors or notes:
+            del self.said[len(self.said) - errors - notes:]
+        return True
 
     def events_so_far(self) -> int:
         """How many events have been recorded (counted on from the last call)."""

@@ -27,6 +27,7 @@ from ..syntax.printer import format_term
 from ._kernel import Kernel
 from ._plan import compile_plan
 from ._trace import Trace
+from ._why import who_text
 from .api import SchemaSet, load_schemas
 
 __all__ = ["RunResult", "parse_input", "run", "run_file"]
@@ -38,13 +39,17 @@ Schemas = SchemaSet | str | Path | ModuleType | Iterable[object] | None
 class RunResult:
     """What a run did: its status, end time, bindings, outputs and full trace."""
 
-    status: str  # ok | abort | stuck | running
+    status: str  # ok | abort | stuck | running | interrupted
     time: float
     bindings: dict[str, Value]
     trace: Trace
     outputs: list[dict[str, Any]]
     waiting: list[dict[str, Any]] = field(default_factory=list)
+    #: ``{id, time, message, who}``: ``who`` names the process that failed (its label,
+    #: schema and id, or its operator; None for an environment), ``text`` as one line
     errors: list[dict[str, Any]] = field(default_factory=list)
+    #: why the run ended: for ok and abort, the chain of ends that decided it (see
+    #: ``cause``) in one line; otherwise what stopped it (``until``, a bound, Ctrl-C)
     reason: str = ""
     seed: int = 0
     warnings: list[str] = field(default_factory=list)
@@ -52,6 +57,17 @@ class RunResult:
     tasks_alive: int = 0
     world: Any = None  # the run's simulated world (see robotschemas.kernel.world)
     task_ends: dict[str, float] = field(default_factory=dict)  # task -> when it finished
+    #: for ok and abort: ``{status, by, path}``, the process at the bottom of the chain
+    #: that decided the status (``by``: label, schema, id, time, message) and the
+    #: composites its end ended, from it up to the root (``path``)
+    cause: dict[str, Any] | None = None
+    #: the ``ctx.log`` notes and abort messages, ``{id, time, message, who}``
+    notes: list[dict[str, Any]] = field(default_factory=list)
+    #: tasks that ignored their cancellation and were left running (how the kernel
+    #: names them: ``S[1] (schema S, instance 3)``), and tasks a schema started that were
+    #: still running when the run ended (cancelled then), each named with its starter
+    left_behind: list[str] = field(default_factory=list)
+    stray_tasks: list[str] = field(default_factory=list)
 
     @property
     def events(self) -> int:
@@ -67,8 +83,12 @@ class RunResult:
             "outputs": list(self.outputs),
             "seed": self.seed,
             "reason": self.reason,
+            "cause": self.cause,
             "waiting": list(self.waiting),
             "errors": list(self.errors),
+            "notes": list(self.notes),
+            "left_behind": list(self.left_behind),
+            "stray_tasks": list(self.stray_tasks),
         }
 
 
@@ -181,6 +201,7 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
         "inputs": [f"{p}={v!r}@{t:g}" for p, v, t in scripted],
         "status": k.status,
         "reason": k.reason,
+        "cause": k.cause,
         "time": k.end_time,
         "bindings": dict(k.final_binds),
         "ins": list(plan.ins),
@@ -193,10 +214,19 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
         status=k.status, time=k.end_time, bindings=dict(k.final_binds), trace=trace,
         outputs=[{"port": p, "value": v, "time": t} for p, v, t in k.outputs],
         waiting=k.waiting,
-        errors=[{"id": i, "message": m} for i, m in k.errors],
+        errors=[_said(x) for x in k.said if x[0] == "error"],
         reason=k.reason, seed=seed, warnings=list(plan.warnings),
         tasks_created=k.tasks_created, tasks_alive=len(k.live_tasks), world=k.world,
-        task_ends=dict(k.task_ends))
+        task_ends=dict(k.task_ends), cause=k.cause,
+        notes=[_said(x) for x in k.said if x[0] == "note"],
+        left_behind=list(k.left_behind), stray_tasks=list(k.stray_tasks))
+
+
+def _said(item: tuple[str, float, int, str, dict[str, Any] | None]) -> dict[str, Any]:
+    """A note or an error of the run as the result lists it."""
+    _, t, pid, message, who = item
+    return {"id": pid, "time": t, "message": message, "who": who,
+            "text": who_text(who, message)}
 
 
 def run_file(path: str | Path, name: str | None = None, **options: Any) -> RunResult:

@@ -5,7 +5,9 @@ activation is a bar from its creation to its end, coloured by how it ended (ok, 
 killed, error, or still running when the run stopped).  Activations that overlap in time
 (the copies of ``::``) get lanes of their own.  Reads are drawn as down triangles and
 writes as up triangles on the bar; the environment's writes of inputs and reads of
-outputs have a lane of their own at the bottom, with their values.  Drawn with
+outputs have a lane of their own at the bottom, with their values.  Notes (``ctx.log``,
+abort messages) and errors are stars on the bar with their text, and the title says
+why the run ended.  Drawn with
 matplotlib's Agg canvas (no display, no global pyplot state); the file's extension
 picks the format (``.svg``, ``.png``, ``.pdf``).
 
@@ -26,7 +28,8 @@ from typing import Any
 
 from ..errors import RSError
 
-__all__ = ["Bar", "Row", "draw_timeline", "place_labels", "port_signals", "timeline_rows"]
+__all__ = ["Bar", "Row", "draw_timeline", "note_text", "place_labels", "port_signals",
+           "timeline_rows"]
 
 COLOURS = {
     "ok": "#4caf50",
@@ -48,6 +51,8 @@ class Bar:
     lane: int = 0
     reads: list[tuple[float, str]] = field(default_factory=list)
     writes: list[tuple[float, str]] = field(default_factory=list)
+    #: ``ctx.log`` notes, abort messages and errors, with their times
+    notes: list[tuple[float, str]] = field(default_factory=list)
 
 
 @dataclass
@@ -108,6 +113,10 @@ def timeline_rows(trace: Any) -> list[Row]:
             if marked is not None:
                 item = (float(e["t"]), f"{e['port']}={_show(e['value'])}")
                 (marked.reads if kind == "read" else marked.writes).append(item)
+        elif kind in ("note", "error"):
+            marked = bars.get(e["id"])
+            if marked is not None:
+                marked.notes.append((float(e["t"]), note_text(e)))
         elif kind == "stop":
             end_time = float(e["t"])
     for bar in bars.values():
@@ -146,6 +155,21 @@ def timeline_rows(trace: Any) -> list[Row]:
         visit(row)
     ordered += [r for r in rows.values() if r.site not in seen]
     return ordered
+
+
+def note_text(e: dict[str, Any], n: int = 40) -> str:
+    """The text a timeline shows for a note or an error event (its first line).
+
+    >>> note_text({"kind": "note", "message": "abort: no ball in view"})
+    'abort: no ball in view'
+    >>> note_text({"kind": "error", "message": "RuntimeError: jammed\\nmore"})
+    'error: RuntimeError: jammed'
+    """
+    lines = str(e.get("message", "")).splitlines()
+    text = lines[0] if lines else ""
+    if e["kind"] == "error":
+        text = f"error: {text}"
+    return _clip(text, n)
 
 
 def place_labels(items: list[tuple[float, str]], units_per_char: float, levels: int = 2,
@@ -209,10 +233,11 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
     hidden = max(0, len(rows) - max_rows)
     rows = rows[:max_rows]
     env = [e for e in events if e["kind"] in ("input", "output")]
+    env_notes = [e for e in events if e["kind"] in ("note", "error") and not e["id"]]
     end_time = float(header.get("time", 0.0) or 0.0)
     span = max([end_time, *(b.end for r in rows for b in r.bars), 1.0])
     lane_h = 0.8
-    heights = [r.lanes * lane_h + 0.4 for r in rows] + ([1.2] if env else [])
+    heights = [r.lanes * lane_h + 0.4 for r in rows] + ([1.2] if env or env_notes else [])
     total = sum(heights) or 1.0
     curves = dict(port_signals(trace))
     curves.update(signals or {})
@@ -243,6 +268,8 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
     reads_y: list[float] = []
     writes_x: list[float] = []
     writes_y: list[float] = []
+    notes_x: list[float] = []
+    notes_y: list[float] = []
     for row, h in zip(rows, heights, strict=False):
         row_top = y
         for bar in row.bars:
@@ -269,19 +296,30 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
             reads_y += [mid] * len(bar.reads)
             writes_x += [t for t, _ in bar.writes]
             writes_y += [mid] * len(bar.writes)
+            notes_x += [t for t, _ in bar.notes]
+            notes_y += [mid] * len(bar.notes)
         for lane in range(row.lanes):  # labels of a lane: all its bars together
             mid = row_top + 0.2 + lane * lane_h + lane_h / 2
-            marks = [m for bar in row.bars if bar.lane == lane for m in bar.reads + bar.writes]
-            placed, left_out = place_labels(marks, per_char)
-            dropped += left_out
+            marks = [m for bar in row.bars if bar.lane == lane
+                     for m in bar.notes + bar.reads + bar.writes]
+            # labels near the right edge read leftwards (placed on mirrored times)
+            right = [(span - t, text) for t, text in marks if t > 0.7 * span]
+            placed, left_out = place_labels([m for m in marks if m[0] <= 0.7 * span],
+                                            per_char)
+            placed_r, left_out_r = place_labels(right, per_char)
+            dropped += left_out + left_out_r
             for t, text, level in placed:
                 ax.annotate(text, (t, mid), xytext=(2, 4 + 7 * level),
                             textcoords="offset points", fontsize=6, color="#263238")
+            for t, text, level in placed_r:
+                ax.annotate(text, (span - t, mid), xytext=(-2, 4 + 7 * level),
+                            textcoords="offset points", fontsize=6, color="#263238",
+                            ha="right")
         ticks.append(row_top + h / 2)
         labels.append("  " * min(row.depth, 6) + _clip(row.label))
         longest = max(longest, len(labels[-1]))
         y += h
-    if env:
+    if env or env_notes:
         mid = y + 0.6
         for e in env:
             is_in = e["kind"] == "input"
@@ -289,6 +327,9 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
                     color="#1565c0" if is_in else "#6a1b9a", markersize=6, zorder=3)
         texts = [(float(e["t"]), f"{e['port']}{'?' if e['kind'] == 'input' else '!'}"
                   f"{_show(e['value'])}") for e in env]
+        texts += [(float(e["t"]), note_text(e)) for e in env_notes]
+        notes_x += [float(e["t"]) for e in env_notes]
+        notes_y += [mid] * len(env_notes)
         placed, left_out = place_labels(texts, per_char, levels=3)
         dropped += left_out
         for t, text, level in placed:
@@ -302,6 +343,9 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
                    linewidths=0)
     if writes_x:
         ax.scatter(writes_x, writes_y, marker="^", s=14, color="#8e24aa", zorder=5,
+                   linewidths=0)
+    if notes_x:
+        ax.scatter(notes_x, notes_y, marker="*", s=30, color="#263238", zorder=6,
                    linewidths=0)
     ax.set_ylim(y, 0)
     ax.set_xlim(-0.02 * span, span * 1.02)
@@ -318,6 +362,9 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
     status = header.get("status", "?")
     heading = title or (f"{name}: {status} at t={end_time:g} (seed {header.get('seed', 0)}, "
                         f"{header.get('clock', 'virtual')} time)")
+    reason = str(header.get("reason") or "")
+    if reason and reason != "until" and title is None:
+        heading += f"\n{'why' if header.get('cause') else 'stopped'}: {_clip(reason, 130)}"
     if hidden:
         heading += f"; {hidden} more rows not shown"
     if dropped:
@@ -326,7 +373,8 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
     handles: list[Any] = [Patch(color=COLOURS[k], label=k)
                           for k in ("ok", "abort", "killed", "error", "stopped")]
     handles += [Line2D([], [], marker="v", linestyle="", color="#1e88e5", label="read"),
-                Line2D([], [], marker="^", linestyle="", color="#8e24aa", label="write")]
+                Line2D([], [], marker="^", linestyle="", color="#8e24aa", label="write"),
+                Line2D([], [], marker="*", linestyle="", color="#263238", label="note")]
     ax.legend(handles=handles, fontsize=6, loc="upper left", bbox_to_anchor=(1.0, 1.0),
               frameon=False)
     if not curves:
