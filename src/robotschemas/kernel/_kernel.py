@@ -230,7 +230,7 @@ class Kernel(Settling, Recording, Stepping):
         if label is not None:
             return label
         coro = task.get_coro()
-        what = getattr(coro, "__qualname__", None) or type(coro).__name__
+        what = getattr(coro, "__name__", None) or type(coro).__name__
         text = f"task {task.get_name()} (running {what}())"
         starter = self._starters.get(task)
         if starter is not None:
