@@ -35,7 +35,7 @@ from ._core import STATUS_TEXT, Ctx, Proc, Slot, TickEffect, Watcher, XScope
 from ._operators import spawn
 from ._plan import Plan
 from ._python import EnvironmentContext
-from ._recording import Recording
+from ._recording import Recording, event_limit_reason
 from ._settle import Settling
 from ._stepping import Feeder, OutputReader, Stepping
 from ._stuck import collect_waits
@@ -315,9 +315,10 @@ class Kernel(Settling, Recording, Stepping):
         self.finished = True
         for r in self._readers:  # outputs written in the last step are read before the stop
             r.step()
-        if self.cut_to_bound():  # never more than max_events events, the stop included
-            self.status, self.waiting = "running", []
-            self.reason = f"event limit: {self.max_events} events"
+        if self.max_events is not None and self.cut_to_bound():
+            # never more than max_events events, the stop included
+            self.status, self.waiting, self.cause = "running", [], None
+            self.reason = event_limit_reason(self.max_events)
         self.trace.extend((STOP, self.end_time, self.status, self.reason))
         for h in self._timers:
             h.cancel()

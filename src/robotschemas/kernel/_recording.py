@@ -16,7 +16,16 @@ from ._core import STATUS_TEXT, Proc
 from ._trace import CREATE, END, ERROR, KILL, MIN_WIDTH, NOTE, OUTPUT, WIDTH, count_events
 from ._why import describe_part
 
-__all__ = ["Recording"]
+__all__ = ["Recording", "event_limit_reason"]
+
+
+def event_limit_reason(n: int) -> str:
+    """The reason of a run stopped by its event bound ``n``.
+
+    >>> event_limit_reason(1), event_limit_reason(1000)
+    ('event limit: 1 event', 'event limit: 1000 events')
+    """
+    return f"event limit: {n} event{'s' if n != 1 else ''}"
 
 
 class Recording:
@@ -108,7 +117,7 @@ class Recording:
             below = self._counted  # fewer than max_events events: where the cut starts
             if self.events_so_far() >= self.max_events:
                 self._counted = below
-                self._finish_run("running", f"event limit: {self.max_events} events")
+                self._finish_run("running", event_limit_reason(self.max_events))
 
     def cut_to_bound(self) -> bool:
         """Keep only the first ``max_events - 1`` events (the run's ``stop`` comes
