@@ -1,11 +1,13 @@
 """Analysis answers (docs/design.md section 7): hand-worked cases, and a property test
 that every answer on generated terms agrees with brute-force enumeration of paths.
 
-Definitions (design 7): a *stuck* state is running and has no transition but ``tick``
-self-loops; *must terminate* means no stuck state is reachable and the running states
-form no cycle once ``tick`` self-loops are ignored; an observable trace skips ``tau``,
-and ``tick`` too unless the trace is timed.  With incomplete explorations, answers that a
-found witness settles are kept, the others are None (tested in test_operators.py).
+Definitions (design 7): a *quiet* state is running and has no transition but ``tick``
+self-loops, *stuck* when something in it waits for a port or an instance, *idle* when
+everything waits for time alone; *must terminate* means no quiet state is reachable
+and the running states form no cycle once ``tick`` self-loops are ignored; an
+observable trace skips ``tau``, and ``tick`` too unless the trace is timed.  With
+incomplete explorations, answers that a found witness settles are kept, the others are
+None (tested in test_operators.py).
 """
 
 from __future__ import annotations
@@ -41,26 +43,30 @@ def stuck(g: LTS, s: int) -> bool:
 PROGRAM = "port a, b, x\nschema S\nX = OUT[b, 1] ; X\nZ = RAN ; Z\n" \
           "W = DELAY[1] ; W\nV = DELAY[1] ; DELAY[1] ; V"
 
-# term -> (can_succeed, can_abort, can_get_stuck, must_terminate, length of stuck trace)
-# derived by hand from the definitions above:
-HAND: dict[str, tuple[bool, bool, bool, bool, int | None]] = {
-    "NULL": (True, False, False, True, None),
-    "ABORT": (False, True, False, True, None),
-    "INF": (False, False, True, False, 0),           # no move at all (or tick self-loop)
-    "IN[a]<v>": (True, False, False, True, None),    # waiting for input is not stuck
-    "RAN": (True, False, False, True, None),
-    "OUT[b, 1]": (True, False, False, True, None),
-    "RAN # ABORT": (False, True, False, True, None),
-    "(RAN ; ABORT) # OUT[b, 1]": (True, True, False, True, None),
-    "(OUT[x, 1], IN[x]<v>)": (True, False, False, True, None),
+# term -> (can_succeed, can_abort, quiet, must_terminate, length of the way to quiet):
+# quiet is None (no quiet state), "stuck" (something waits for a port or an instance
+# nothing will provide) or "idle" (alive, waiting for time alone); derived by hand from
+# the definitions above:
+HAND: dict[str, tuple[bool, bool, str | None, bool, int | None]] = {
+    "NULL": (True, False, None, True, None),
+    "ABORT": (False, True, None, True, None),
+    "INF": (False, False, "idle", False, 0),         # no move at all (or tick self-loop)
+    "IN[a]<v>": (True, False, None, True, None),     # waiting for input is not stuck
+    "RAN": (True, False, None, True, None),
+    "OUT[b, 1]": (True, False, None, True, None),
+    "RAN # ABORT": (False, True, None, True, None),
+    "(RAN ; ABORT) # OUT[b, 1]": (True, True, None, True, None),
+    "(OUT[x, 1], IN[x]<v>)": (True, False, None, True, None),
     # (S, EXISTS): S may end before EXISTS saw it: EXISTS then waits forever
-    "(S, EXISTS[S]<i>)": (True, True, True, False, 1),
-    # stuck needs INF with a full and b empty: a?, read, write, a?, b! (5 steps)
-    "IN[a]<v> : (OUT[b, v] ; INF)": (False, False, True, False, 5),
-    "X": (False, False, False, False, None),          # a relay loop: a cycle, never ends
-    "Z": (False, False, False, False, None),          # a tau self-loop (untimed and timed)
-    "V": (False, False, False, False, None),          # timed: a two-state tick cycle
-    "[OUT[b, 0] ; OUT[b, 1]]": (False, False, True, False, 1),  # hidden slot stays full
+    "(S, EXISTS[S]<i>)": (True, True, "stuck", False, 1),
+    # INF with a full (nobody reads it) and b empty: a?, read, write, a?, b! (5 steps);
+    # INF waits for nothing but time, and a full input slot waits for nobody: idle
+    "IN[a]<v> : (OUT[b, v] ; INF)": (False, False, "idle", False, 5),
+    "X": (False, False, None, False, None),          # a relay loop: a cycle, never ends
+    "Z": (False, False, None, False, None),          # a tau self-loop (untimed and timed)
+    "V": (False, False, None, False, None),          # timed: a two-state tick cycle
+    "[OUT[b, 0] ; OUT[b, 1]]": (False, False, "stuck", False, 1),  # hidden slot stays full
+    "[OUT[b, 0] ; OUT[b, 1]] # INF": (False, False, "stuck", False, 1),  # INF and a wait
 }
 
 
@@ -69,32 +75,34 @@ HAND: dict[str, tuple[bool, bool, bool, bool, int | None]] = {
 def test_hand_worked_answers(term: str, timed: bool) -> None:
     r = explore(term, timed, PROGRAM)
     a = analyse(r)
-    succeed, abort, get_stuck, must, trace_len = HAND[term]
+    succeed, abort, quiet, must, trace_len = HAND[term]
     assert r.complete and a.complete
-    assert (a.can_succeed, a.can_abort, a.can_get_stuck, a.must_terminate) == (
-        succeed, abort, get_stuck, must)
+    assert (a.can_succeed, a.can_abort, a.can_get_stuck, a.can_idle, a.must_terminate) == (
+        succeed, abort, quiet == "stuck", quiet == "idle", must)
     if trace_len is None:
         assert a.stuck_trace is None and a.stuck == []
+        assert a.idle_trace is None and a.idle == []
     else:
-        assert a.stuck_trace is not None and len(a.stuck_trace) == trace_len
-        # the trace leads to a stuck state
-        assert any(stuck(r.lts, s) for s in reachable_by(r.lts, a.stuck_trace))
-        assert all(stuck(r.lts, s) for s in a.stuck)
+        found, way = (a.stuck, a.stuck_trace) if quiet == "stuck" else (a.idle, a.idle_trace)
+        assert way is not None and len(way) == trace_len
+        # the trace leads to a quiet state
+        assert any(stuck(r.lts, s) for s in reachable_by(r.lts, way))
+        assert found and all(stuck(r.lts, s) for s in found)
 
 
-def test_delay_loop_is_stuck_when_timed_and_a_cycle_when_untimed() -> None:
+def test_delay_loop_is_idle_when_timed_and_a_cycle_when_untimed() -> None:
     # W = DELAY[1] ; W: timed, the restarted DELAY is the same state, so its only move is
-    # a tick self-loop: by the definition that is stuck.  Untimed, the DELAY ends by a
-    # lazy tau that leads back to the same state: a cycle, not stuck.
+    # a tick self-loop: quiet, and idle (it waits for time alone).  Untimed, the DELAY
+    # ends by a lazy tau that leads back to the same state: a cycle, not quiet.
     a = analyse(explore_definition(PROGRAM, "W", timed=True))
-    assert a.can_get_stuck is True and a.must_terminate is False
+    assert (a.can_get_stuck, a.can_idle, a.must_terminate) == (False, True, False)
     a = analyse(explore_definition(PROGRAM, "W", timed=False))
-    assert a.can_get_stuck is False and a.must_terminate is False
+    assert (a.can_get_stuck, a.can_idle, a.must_terminate) == (False, False, False)
 
 
-def test_stuck_trace_of_the_docstring_shape() -> None:
+def test_idle_trace_of_the_docstring_shape() -> None:
     r = explore("IN[a]<v> : (OUT[b, v] ; INF)", False, PROGRAM)
-    trace = analyse(r).stuck_trace
+    trace = analyse(r).idle_trace
     assert trace is not None
     # a?v, read, write b, a?w, read b (in some order of the last two)
     assert trace[0].startswith("a?") and trace[1:3] == ["tau", "tau"]
@@ -315,15 +323,17 @@ def test_analysis_agrees_with_brute_force(plan: tuple[str, frozenset[str]], time
     assert a.can_succeed is (OK in statuses)
     assert a.can_abort is (ABORT in statuses)
     stuck_at = [s for s in brute.reached if stuck(g, s)]
-    assert a.can_get_stuck is bool(stuck_at)
-    assert sorted(a.stuck) == sorted(stuck_at)
+    # quiet states are stuck or idle, never both (split_quiet is tested on its own)
+    assert sorted(a.stuck + a.idle) == sorted(stuck_at) and not set(a.stuck) & set(a.idle)
+    assert a.can_get_stuck is bool(a.stuck) and a.can_idle is bool(a.idle)
     assert a.must_terminate is (not stuck_at and not brute.cycle)
-    if stuck_at:
-        assert a.stuck_trace is not None
-        assert len(a.stuck_trace) == min(brute.reached[s] for s in stuck_at)
-        assert any(stuck(g, s) for s in reachable_by(g, a.stuck_trace))
-    else:
-        assert a.stuck_trace is None
+    for found, way in ((a.stuck, a.stuck_trace), (a.idle, a.idle_trace)):
+        if found:
+            assert way is not None
+            assert len(way) == min(brute.reached[s] for s in found)
+            assert any(s in found for s in reachable_by(g, way))
+        else:
+            assert way is None
     # traces: every enumerated observable trace is possible (timed and untimed)
     for timed_trace in (False, True):
         for w in brute.traces[timed_trace]:

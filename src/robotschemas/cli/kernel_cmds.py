@@ -182,6 +182,9 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         sys.stdout.flush()
         linger(live, args.serve_for)
+    if result.status == "interrupted":  # Ctrl-C: what happened so far is written
+        sys.stderr.write("rs: interrupted\n")
+        return 130
     # 0: ended ok, or still running at --until; 1: abort, stuck, or stopped by a bound
     # (livelock, event limit) before --until
     done = result.status == "ok" or (result.status == "running" and result.reason == "until")

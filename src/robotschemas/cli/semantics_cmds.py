@@ -136,13 +136,14 @@ def _report_problems(exp: Exploration) -> None:
 
 
 def cmd_lts(args: argparse.Namespace) -> int:
-    from ..semantics.analysis import stuck_states
+    from ..semantics.analysis import split_quiet, stuck_states
     from ..semantics.lts import ABORT, OK
 
     outputs = Outputs(files_read(args),
                       {"--aut": args.aut, "--dot": args.dot, "--svg": args.svg})
     exp = explore_target(args.file, args.name, args.expr, args, not args.json)
     lts = exp.lts
+    stuck, idle = split_quiet(exp, stuck_states(lts, exp.frontier))
     if args.aut:
         from ..equivalence.aut import write_aut
 
@@ -155,12 +156,13 @@ def cmd_lts(args: argparse.Namespace) -> int:
         if note:
             sys.stderr.write(f"rs: note: {note}\n")
         text = lts_to_dot(drawn, args.name or "term",
-                          None if args.hide_tau else exp.describe)
+                          None if args.hide_tau else exp.describe,
+                          stuck=() if args.hide_tau else stuck,
+                          idle=() if args.hide_tau else idle)
         if args.dot:
             outputs.write_text("--dot", text)
         if args.svg:
             outputs.write_text("--svg", render_svg(text))
-    stuck = stuck_states(lts, exp.frontier)
     summary = {
         "states": lts.num_states,
         "transitions": lts.num_transitions,
@@ -169,6 +171,7 @@ def cmd_lts(args: argparse.Namespace) -> int:
         "ok_states": int((lts.status == OK).sum()),
         "abort_states": int((lts.status == ABORT).sum()),
         "stuck_states": len(stuck),
+        "idle_states": len(idle),
     }
     _report_problems(exp)
     if args.json:
@@ -181,7 +184,7 @@ def cmd_lts(args: argparse.Namespace) -> int:
         f" ({'complete' if exp.complete else 'INCOMPLETE'}; {exp.seconds:.2f} s, "
         f"{rate:,.0f} states/s)\n"
         f"  ended ok: {summary['ok_states']}, ended abort: {summary['abort_states']}, "
-        f"stuck: {len(stuck)}\n"
+        f"stuck: {len(stuck)}, idle: {len(idle)}\n"
         f"  labels: {' '.join(sorted(lts.labels)) or '(none)'}\n")
     for what, path in (("aut", args.aut), ("dot", args.dot), ("svg", args.svg)):
         if path:
@@ -220,14 +223,21 @@ def cmd_analyze(args: argparse.Namespace) -> int:
         f"  can succeed:    {_yes_no(result.can_succeed)}",
         f"  can abort:      {_yes_no(result.can_abort)}",
         f"  can get stuck:  {_yes_no(result.can_get_stuck)}"
-        + (f"  ({plural(len(result.stuck), 'stuck state')})" if result.stuck else ""),
+        + (f"  ({plural(len(result.stuck), 'stuck state')}: waiting on ports or instances"
+           " that nothing will provide)" if result.stuck else ""),
+        f"  can idle:       {_yes_no(result.can_idle)}"
+        + (f"  ({plural(len(result.idle), 'idle state')}: alive, waiting on nothing but "
+           "time)" if result.idle else ""),
         f"  must terminate: {_yes_no(result.must_terminate)}",
     ]
-    if result.stuck_trace is not None:
-        shown = ", ".join(result.stuck_trace) or "(at once, before any step)"
-        out.append(f"  shortest way to get stuck: {shown}")
-        assert result.stuck_state is not None
-        out.append(f"    stuck in: {exp.describe(result.stuck_state)}")
+    for what, way, state in (("get stuck", result.stuck_trace, result.stuck_state),
+                             ("idle", result.idle_trace, result.idle_state)):
+        if way is not None:
+            shown = ", ".join(way) or "(at once, before any step)"
+            out.append(f"  shortest way to {what}: {shown}")
+            assert state is not None
+            out.append(f"    {'stuck' if what == 'get stuck' else 'idle'} in: "
+                       f"{exp.describe(state)}")
     if trace is not None:
         verdict = {True: "possible", False: "impossible", None: "inconclusive"}
         out.append(f"  trace {', '.join(trace) or '(empty)'}: "

@@ -139,10 +139,11 @@ class Kernel(Settling, Recording, Stepping):
         gc.set_threshold(max(thresholds[0], 20_000), *thresholds[1:])  # few, long-lived
         try:
             with deep_recursion():
+                main = loop.create_task(self._main())
                 try:
-                    loop.run_until_complete(self._main())
+                    loop.run_until_complete(main)
                 except KeyboardInterrupt:
-                    self._interrupted()
+                    self._interrupted(main)
         finally:
             gc.set_threshold(*thresholds)
             try:
@@ -243,7 +244,9 @@ class Kernel(Settling, Recording, Stepping):
             else self.clock.now()
         if not task.cancelled():
             exc = task.exception()
-            if exc is not None and self._crash is None:
+            if isinstance(exc, KeyboardInterrupt):  # Ctrl-C inside a task: ``_interrupted``
+                pass
+            elif exc is not None and self._crash is None:
                 self._crash = exc  # a kernel bug inside a task: reported after the run
                 self._finish_run("running", "internal error")
 
@@ -273,13 +276,17 @@ class Kernel(Settling, Recording, Stepping):
             return
         loop.default_exception_handler(context)
 
-    def _interrupted(self) -> None:
+    def _interrupted(self, main: asyncio.Task[None]) -> None:
         """Ctrl-C: the run ends ``interrupted``, with what happened so far recorded;
-        its tasks are cancelled and given their grace period."""
+        its tasks are cancelled and given their grace period (by ``main``, the run's
+        own task, once it sees the run finished; or here, if Ctrl-C ended ``main``)."""
         if not self.finished:
             self._finish_run("interrupted", "interrupted by the user (Ctrl-C)")
         with contextlib.suppress(KeyboardInterrupt):  # a second Ctrl-C: leave them behind
-            self.loop.run_until_complete(self._end_tasks())
+            if main.done():
+                self.loop.run_until_complete(self._end_tasks())
+            else:
+                self.loop.run_until_complete(main)
 
     # --------------------------------------------------------------- ending
     def children_ended(self, children: list[Proc]) -> None:

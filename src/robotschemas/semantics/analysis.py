@@ -3,9 +3,14 @@ terminate; is a given observable trace possible.
 
 Definitions (docs/design.md explains the choices):
 
-* a *stuck* state is running and has no transition other than ``tick`` self-loops;
-* *must terminate*: no stuck state is reachable and, ignoring ``tick`` self-loops (time
-  passing while a process waits), the running states form no cycle;
+* a *quiet* state is running and has no transition other than ``tick`` self-loops:
+  nothing will ever happen in it again but time passing.  It is *stuck* when some
+  process in it waits for a port (an ``IN`` for a value, an ``OUT`` for room, an
+  automaton for the ports of its transitions) or for an instance (``EXISTS``) that
+  nothing will provide: a deadlock.  It is *idle* when every process in it waits for
+  nothing but time (``INF``, a ``DELAY`` that restarts as itself): alive by design;
+* *must terminate*: no quiet state (stuck or idle) is reachable and, ignoring ``tick``
+  self-loops (time passing while a process waits), the running states form no cycle;
 * an observable trace skips ``tau``; ``tick`` is skipped too unless ``timed`` is set, and
   then every tick must be written.
 
@@ -17,24 +22,33 @@ Examples
 --------
 >>> from robotschemas.loader import explore_term
 >>> a = analyse(explore_term("port p, q", "IN[p]<v> : OUT[q, v] ; INF", timed=False))
->>> a.can_succeed, a.can_get_stuck, a.must_terminate, a.stuck_trace
-(False, True, False, ['p?0', 'tau', 'tau', 'p?0', 'q!0'])
+>>> a.can_succeed, a.can_get_stuck, a.can_idle, a.must_terminate, a.idle_trace
+(False, False, True, False, ['p?0', 'tau', 'tau', 'p?0', 'q!0'])
+>>> a = analyse(explore_term("port c", "[OUT[c, 1] ; OUT[c, 2]]", timed=False))
+>>> a.can_get_stuck, a.can_idle, a.stuck_trace
+(True, False, ['tau'])
 """
 
 from __future__ import annotations
 
 from collections import deque
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import RSError
-from .explore import Exploration
+from .automaton_node import AutomatonNode
+from .core import Node
+from .explore import Exploration, RootState
+from .leaves import ExistsNode, InNode, OutNode
 from .lts import ABORT, LTS, OK, RUNNING, TAU, TICK
 
-__all__ = ["Analysis", "analyse", "parse_trace", "shortest_paths", "stuck_states",
-           "trace_possible"]
+__all__ = ["Analysis", "analyse", "parse_trace", "shortest_paths", "split_quiet",
+           "stuck_states", "trace_possible", "waits_for_more_than_time"]
+
+#: processes that, in a quiet state, wait for something other than time
+WAITERS = (InNode, OutNode, ExistsNode, AutomatonNode)
 
 
 @dataclass
@@ -51,6 +65,11 @@ class Analysis:
     trace_possible: bool | None = None
     reason: str | None = None
     stuck_state: int | None = None  # the stuck state that ``stuck_trace`` leads to
+    #: quiet states in which nothing waits for more than time (see the module doc)
+    idle: list[int] = field(default_factory=list)
+    can_idle: bool | None = None
+    idle_trace: list[str] | None = None
+    idle_state: int | None = None
 
     def to_json(self) -> dict[str, object]:
         return {
@@ -64,11 +83,15 @@ class Analysis:
             "states": self.states,
             "transitions": self.transitions,
             "stuck_states": len(self.stuck),
+            "can_idle": self.can_idle,
+            "idle_trace": self.idle_trace,
+            "idle_states": len(self.idle),
         }
 
 
 def stuck_states(lts: LTS, frontier: set[int] | frozenset[int] = frozenset()) -> list[int]:
-    """Running states whose only transitions are tick self-loops (or none at all)."""
+    """The quiet states: running states whose only transitions are tick self-loops (or
+    none at all); :func:`split_quiet` tells the stuck from the idle ones."""
     n = lts.num_states
     busy = np.zeros(n, dtype=bool)
     tick = lts.label_id(TICK)
@@ -77,6 +100,43 @@ def stuck_states(lts: LTS, frontier: set[int] | frozenset[int] = frozenset()) ->
     busy[lts.src[real]] = True
     out = [int(s) for s in np.nonzero(~busy & (lts.status == RUNNING))[0]]
     return [s for s in out if s not in frontier]
+
+
+def waits_for_more_than_time(state: RootState) -> bool:
+    """Whether some process of an explored ``state`` waits for a port or an instance
+    (:data:`WAITERS`), rather than for time alone.
+
+    >>> from robotschemas.loader import explore_term
+    >>> e = explore_term("port c", "[INF, IN[c]<v>]", timed=True)  # c is hidden
+    >>> [waits_for_more_than_time(s) for s in e.states]
+    [True]
+    >>> e = explore_term("port c", "INF", timed=True)
+    >>> [waits_for_more_than_time(s) for s in e.states]
+    [False]
+    """
+    todo: list[object] = [state[0]]
+    while todo:
+        x = todo.pop()
+        if not isinstance(x, tuple) or not x:
+            continue
+        if isinstance(x[0], WAITERS):
+            return True
+        todo.extend(y for y in (x[1:] if isinstance(x[0], Node) else x)
+                    if isinstance(y, tuple))
+    return False
+
+
+def split_quiet(exp: Exploration, quiet: list[int]) -> tuple[list[int], list[int]]:
+    """``(stuck, idle)``: the quiet states of ``exp`` in which something waits for a
+    port or an instance, and those in which everything waits for time alone (an
+    exploration without its states, which cannot be told apart, counts them stuck)."""
+    if len(exp.states) < exp.lts.num_states:
+        return list(quiet), []
+    stuck: list[int] = []
+    idle: list[int] = []
+    for s in quiet:
+        (stuck if waits_for_more_than_time(exp.states[s]) else idle).append(s)
+    return stuck, idle
 
 
 def shortest_paths(lts: LTS) -> tuple[list[int], list[int]]:
@@ -184,16 +244,17 @@ def analyse(exp: Exploration, trace: Sequence[str] | None = None,
     """Answer the questions of the module doc for an exploration."""
     lts = exp.lts
     complete = exp.complete
-    stuck = stuck_states(lts, exp.frontier)
+    stuck, idle = split_quiet(exp, stuck_states(lts, exp.frontier))
     parent, via = shortest_paths(lts)
     target = min(stuck, key=lambda s: _depth(parent, s)) if stuck else None
     stuck_trace = _path(lts, parent, via, target) if target is not None else None
+    resting = min(idle, key=lambda s: _depth(parent, s)) if idle else None
     has_ok = bool(np.any(lts.status == OK))
     has_abort = bool(np.any(lts.status == ABORT))
     can_succeed = True if has_ok else (False if complete else None)
     can_abort = True if has_abort else (False if complete else None)
     can_get_stuck = True if stuck else (False if complete else None)
-    if stuck:
+    if stuck or idle:
         must: bool | None = False
     elif not complete:
         must = None
@@ -201,7 +262,10 @@ def analyse(exp: Exploration, trace: Sequence[str] | None = None,
         must = not _has_cycle(lts)
     result = Analysis(lts.num_states, lts.num_transitions, complete, can_succeed, can_abort,
                       can_get_stuck, must, stuck, stuck_trace, reason=exp.reason,
-                      stuck_state=target)
+                      stuck_state=target, idle=idle,
+                      can_idle=True if idle else (False if complete else None),
+                      idle_trace=_path(lts, parent, via, resting) if resting is not None
+                      else None, idle_state=resting)
     if trace is not None:
         found = trace_possible(lts, trace, timed_trace)
         result.trace_possible = True if found else (False if complete else None)

@@ -2,7 +2,9 @@
 
 Ended states are drawn as double circles (green for ok, red for abort) and, as every
 edge-only format does here (docs/semantics.md section 1), carry a self-loop labelled
-``ok`` or ``abort``.
+``ok`` or ``abort``.  Stuck states (waiting on ports that nothing will write) are
+orange octagons labelled ``stuck``; idle states (alive, waiting on nothing but time)
+are grey dashed circles labelled ``idle``.
 
 Examples
 --------
@@ -20,7 +22,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 
 from ..errors import RSError
 from ..semantics.lts import ABORT, LTS, OK
@@ -40,8 +42,19 @@ def _quote(text: str) -> str:
 
 
 def lts_to_dot(lts: LTS, name: str = "lts",
-               describe: Callable[[int], str] | None = None) -> str:
-    """DOT text of ``lts``; ``describe(state)`` gives optional state tooltips/labels."""
+               describe: Callable[[int], str] | None = None, *,
+               stuck: Iterable[int] = (), idle: Iterable[int] = ()) -> str:
+    """DOT text of ``lts``; ``describe(state)`` gives optional state tooltips/labels;
+    ``stuck`` and ``idle`` states (``semantics.analysis.split_quiet``) are marked.
+
+    >>> from ..semantics.lts import LTS
+    >>> text = lts_to_dot(LTS.from_edges(2, [(0, "tau", 1)]), stuck=[1], idle=[0])
+    >>> for line in text.splitlines()[6:8]:
+    ...     print(line.strip())
+    s0 [label="0\\nidle", shape=circle, style=dashed, color="#6e7781", fontcolor="#6e7781"];
+    s1 [label="1\\nstuck", shape=octagon, color="#bc4c00", fontcolor="#bc4c00"];
+    """
+    stuck_set, idle_set = set(stuck), set(idle)
     if lts.num_states > MAX_DRAWN_STATES:
         raise RSError(f"the LTS has {lts.num_states} states; drawing is limited to "
                       f"{MAX_DRAWN_STATES} (export .aut instead)")
@@ -51,10 +64,15 @@ def lts_to_dot(lts: LTS, name: str = "lts",
              '  start [shape=point, width=0.08];', f"  start -> s{lts.initial};"]
     for s in range(lts.num_states):
         st = int(lts.status[s])
-        attrs = [f"label={_quote(str(s))}"]
+        mark = "stuck" if s in stuck_set else ("idle" if s in idle_set else "")
+        attrs = [f"label={_quote(f'{s}' + (chr(10) + mark if mark else ''))}"]
         if describe is not None:
             attrs.append(f"tooltip={_quote(describe(s))}")
-        if st == OK:
+        if mark == "stuck":
+            attrs += ["shape=octagon", 'color="#bc4c00"', 'fontcolor="#bc4c00"']
+        elif mark == "idle":
+            attrs += ["shape=circle", "style=dashed", 'color="#6e7781"', 'fontcolor="#6e7781"']
+        elif st == OK:
             attrs += ["shape=doublecircle", 'color="#1a7f37"', 'fontcolor="#1a7f37"']
         elif st == ABORT:
             attrs += ["shape=doublecircle", 'color="#cf222e"', 'fontcolor="#cf222e"']
