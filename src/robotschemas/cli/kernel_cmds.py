@@ -89,6 +89,9 @@ def register(sub: Any) -> None:
     p.add_argument("--max-states", type=at_least_one, default=200_000, metavar="N",
                    help="states reachable between two labels before giving up "
                    "(default 200000)")
+    p.add_argument("--timeout", type=positive, metavar="SECONDS",
+                   help="stop checking after SECONDS; the answer is then inconclusive, "
+                   "with how many labels were checked (Ctrl-C stops it the same way)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_importer_options(p)
     p.set_defaults(handler=cmd_conform)
@@ -268,7 +271,8 @@ def cmd_conform(args: argparse.Namespace) -> int:
         sys.stderr.write(f"rs: warning: {args.file} has changed since the trace was "
                          "recorded (its SHA-256 differs from the trace's source_sha256)\n")
     try:
-        result = conforms(loaded.program, name, trace, term=term, max_states=args.max_states)
+        result = conforms(loaded.program, name, trace, term=term, max_states=args.max_states,
+                          timeout=args.timeout, interruptible=True)
     except RSStaticError as e:
         report_target_errors(e.diagnostics, loaded, term)
     except RSError as e:
@@ -281,4 +285,8 @@ def cmd_conform(args: argparse.Namespace) -> int:
         if result.event is not None:
             lines.append(f"  the event: {result.event}")
         sys.stdout.write("\n".join(lines) + "\n")
+    if result.interrupted:
+        sys.stdout.flush()
+        sys.stderr.write("rs: interrupted\n")
+        return 130
     return 0 if result.conforms else 1

@@ -18,6 +18,7 @@ from .common import (
     importer_options,
     load,
     plural,
+    positive,
     resolve,
 )
 from .files import Outputs
@@ -59,6 +60,7 @@ def register(sub: Any) -> None:
                    help="draw (--dot, --svg) the branching-minimised LTS: tau steps that "
                    "change nothing observable are gone")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    _add_timeout(p)
     p.set_defaults(handler=cmd_lts)
 
     p = sub.add_parser("analyze", aliases=["analyse"],
@@ -71,7 +73,14 @@ def register(sub: Any) -> None:
     p.add_argument("--timed", action="store_true",
                    help="in --trace, every tick must be written")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    _add_timeout(p)
     p.set_defaults(handler=cmd_analyze)
+
+
+def _add_timeout(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--timeout", type=positive, metavar="SECONDS",
+                   help="stop exploring after SECONDS; the result is then inconclusive, "
+                   "with what was explored (Ctrl-C stops it the same way)")
 
 
 @contextmanager
@@ -95,10 +104,14 @@ def _progress(enabled: bool, what: str) -> Iterator[Progress | None]:
 
 
 def explore_target(path: str, name: str | None, expr: str | None,
-                   args: argparse.Namespace, show_progress: bool = True) -> Exploration:
-    """Load ``path``, resolve NAME or ``-e TERM`` and explore it with the options."""
+                   args: argparse.Namespace, show_progress: bool = True, *,
+                   timeout: float | None = None, interruptible: bool = False
+                   ) -> Exploration:
+    """Load ``path``, resolve NAME or ``-e TERM`` and explore it with the options
+    (``timeout`` and ``interruptible``: see ``semantics.explore.explore``)."""
     model, term = load_target(path, name, expr, importer_options(args))
-    return explore_resolved(model, term, name, args, show_progress)
+    return explore_resolved(model, term, name, args, show_progress, timeout=timeout,
+                            interruptible=interruptible)
 
 
 def load_target(path: str, name: str | None, expr: str | None,
@@ -111,7 +124,8 @@ def load_target(path: str, name: str | None, expr: str | None,
 
 
 def explore_resolved(model: Any, term: Any, name: str | None, args: argparse.Namespace,
-                     show_progress: bool = True) -> Exploration:
+                     show_progress: bool = True, *, timeout: float | None = None,
+                     interruptible: bool = False) -> Exploration:
     """Explore ``term`` of ``model`` with the exploration options of ``args``."""
     from ..semantics.compile import Compiler
     from ..semantics.explore import explore
@@ -121,7 +135,8 @@ def explore_resolved(model: Any, term: Any, name: str | None, args: argparse.Nam
     what = name or "the term"
     with _progress(show_progress, what) as progress:
         return explore(node, model, timed=not args.untimed, max_states=args.max_states,
-                       max_live=args.max_live, progress=progress, compiler=compiler)
+                       max_live=args.max_live, progress=progress, compiler=compiler,
+                       timeout=timeout, interruptible=interruptible)
 
 
 def _report_problems(exp: Exploration) -> None:
@@ -130,7 +145,7 @@ def _report_problems(exp: Exploration) -> None:
         consequence = "" if "outside the port's domain" in message else \
             " (that process aborts)"
         sys.stderr.write(f"{where}note: at run time: {message}{consequence}\n")
-    if not exp.complete:
+    if not exp.complete and not exp.interrupted:  # (Ctrl-C: one line, "interrupted")
         sys.stderr.write(f"rs: warning: exploration incomplete: {exp.reason}; answers that "
                          "depend on the unexplored part are inconclusive\n")
 
@@ -141,7 +156,8 @@ def cmd_lts(args: argparse.Namespace) -> int:
 
     outputs = Outputs(files_read(args),
                       {"--aut": args.aut, "--dot": args.dot, "--svg": args.svg})
-    exp = explore_target(args.file, args.name, args.expr, args, not args.json)
+    exp = explore_target(args.file, args.name, args.expr, args, not args.json,
+                         timeout=args.timeout, interruptible=True)
     lts = exp.lts
     stuck, idle = split_quiet(exp, stuck_states(lts, exp.frontier))
     if args.aut:
@@ -167,6 +183,7 @@ def cmd_lts(args: argparse.Namespace) -> int:
         "states": lts.num_states,
         "transitions": lts.num_transitions,
         "complete": exp.complete,
+        "reason": exp.reason,
         "labels": sorted(lts.labels),
         "ok_states": int((lts.status == OK).sum()),
         "abort_states": int((lts.status == ABORT).sum()),
@@ -176,7 +193,7 @@ def cmd_lts(args: argparse.Namespace) -> int:
     _report_problems(exp)
     if args.json:
         emit_json(summary)
-        return 0
+        return _interrupted(exp)
     rate = lts.num_states / exp.seconds if exp.seconds > 0 else 0.0
     sys.stdout.write(
         f"{args.name or 'term'}: {plural(lts.num_states, 'state')}, "
@@ -189,7 +206,17 @@ def cmd_lts(args: argparse.Namespace) -> int:
     for what, path in (("aut", args.aut), ("dot", args.dot), ("svg", args.svg)):
         if path:
             sys.stdout.write(f"  wrote {path} ({what})\n")
-    return 0
+    return _interrupted(exp)
+
+
+def _interrupted(exp: Exploration) -> int:
+    """The exit code after a report: 130 (with one line on stderr) when Ctrl-C stopped
+    the exploration, whose partial results were reported as incomplete."""
+    if not exp.interrupted:
+        return 0
+    sys.stdout.flush()
+    sys.stderr.write("rs: interrupted\n")
+    return 130
 
 
 def _yes_no(v: bool | None) -> str:
@@ -210,12 +237,13 @@ def cmd_analyze(args: argparse.Namespace) -> int:
             check_labels(trace, alphabet(model, term, timed=not args.untimed))
         except RSError as e:
             raise CommandError(f"rs: error: --trace: {e}") from None
-    exp = explore_resolved(model, term, args.name, args, not args.json)
+    exp = explore_resolved(model, term, args.name, args, not args.json,
+                           timeout=args.timeout, interruptible=True)
     result = analyse(exp, trace, args.timed)
     _report_problems(exp)
     if args.json:
         emit_json(result.to_json())
-        return 0
+        return _interrupted(exp)
     out = [
         f"{args.name or 'term'}: {plural(result.states, 'state')}, "
         f"{plural(result.transitions, 'transition')}"
@@ -243,4 +271,4 @@ def cmd_analyze(args: argparse.Namespace) -> int:
         out.append(f"  trace {', '.join(trace) or '(empty)'}: "
                    f"{verdict[result.trace_possible]}")
     sys.stdout.write("\n".join(out) + "\n")
-    return 0
+    return _interrupted(exp)

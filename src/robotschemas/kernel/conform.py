@@ -73,6 +73,8 @@ class Conformance:
     possible: list[str] = field(default_factory=list)
     #: the statuses the semantics allows after the whole trace (when it got there)
     reached: tuple[str, ...] = ()
+    #: stopped by Ctrl-C (``interruptible``): ``checked`` labels were checked
+    interrupted: bool = False
 
     def to_json(self) -> dict[str, Any]:
         return {"conforms": self.conforms, "message": self.message, "labels": len(self.labels),
@@ -273,23 +275,24 @@ def _status_of(ts: State) -> str:
 def conforms(program: str | A.Program, name: str | None, trace: Trace, *,
              term: str | None = None, max_states: int = 200_000,
              max_live: int | None = 1_000, timeout: float | None = None,
-             file: str | None = None, options: Mapping[str, Any] | None = None
-             ) -> Conformance:
+             file: str | None = None, options: Mapping[str, Any] | None = None,
+             interruptible: bool = False) -> Conformance:
     """Whether ``trace`` (recorded by the kernel) is a behaviour of definition ``name``
     (or of ``term``) of ``program``, in the timed semantics.  ``max_states`` bounds the
     states reachable between two labels, ``max_live`` the live instances of one state,
-    ``timeout`` the seconds the check may take; passing a bound is inconclusive.  Text
-    read from a ``file`` of another notation (a ``.xml`` tree) goes through its front
-    end."""
+    ``timeout`` the seconds the check may take; passing a bound is inconclusive, and so
+    is Ctrl-C with ``interruptible`` (``interrupted`` is then set).  Text read from a
+    ``file`` of another notation (a ``.xml`` tree) goes through its front end."""
     prog = read_source(file or "<input>", program, options).program \
         if isinstance(program, str) else program
     with deep_recursion():
-        return _conforms(prog, name, trace, term, max_states, max_live, timeout)
+        return _conforms(prog, name, trace, term, max_states, max_live, timeout,
+                         interruptible)
 
 
 def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
-              max_states: int, max_live: int | None, timeout: float | None
-              ) -> Conformance:
+              max_states: int, max_live: int | None, timeout: float | None,
+              interruptible: bool = False) -> Conformance:
     if name is None and term is None:
         name = trace.header.get("definition")
         if name is None:
@@ -301,6 +304,7 @@ def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
     labels = [s.label for s in steps]
     events = trace.events()
     walker = _Walker(node, model, compiler, max_states, max_live, timeout)
+    i = 0
     try:
         current = walker.closure(walker.initial())
         if current is None:
@@ -308,7 +312,9 @@ def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
         for i, step in enumerate(steps):
             nxt = walker.closure(walker.after(current, step.label))
             if nxt is None:
-                return Conformance(None, labels, i, walker.why, i, time=step.time)
+                return Conformance(None, labels, i, f"{walker.why}; {i} of {len(labels)} "
+                                   "labels checked, all possible so far", i,
+                                   time=step.time)
             if not nxt:
                 possible = walker.observable(current)
                 event = events[step.event] if step.event >= 0 else None
@@ -324,6 +330,11 @@ def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
     except RecursionError:
         return Conformance(None, labels, 0, "the states of the semantics "
                            "along this run nest too deeply to explore")
+    except KeyboardInterrupt:
+        if not interruptible:
+            raise
+        return Conformance(None, labels, i, f"interrupted (Ctrl-C): {i} of {len(labels)} "
+                           "labels checked, all possible so far", interrupted=True)
     want = "running" if status in ("running", "stuck") else status
     # the run's environment reads every output as soon as it is written, so at the end
     # no output waits to be read

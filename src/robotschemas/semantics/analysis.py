@@ -80,6 +80,7 @@ class Analysis:
             "stuck_trace": self.stuck_trace,
             "trace_possible": self.trace_possible,
             "complete": self.complete,
+            "reason": self.reason,
             "states": self.states,
             "transitions": self.transitions,
             "stuck_states": len(self.stuck),

@@ -65,6 +65,8 @@ class Exploration:
     ports: tuple[str, ...] = ()
     seconds: float = 0.0
     frontier: set[int] = field(default_factory=set)
+    #: stopped by Ctrl-C (``interruptible``): what was explored so far, incomplete
+    interrupted: bool = False
 
     def describe(self, state: int) -> str:
         """A readable description of LTS state ``state``."""
@@ -90,19 +92,29 @@ def explore(
     max_transitions: int | None = 20_000_000,
     progress: Progress | None = None,
     compiler: Compiler | None = None,
+    timeout: float | None = None,
+    interruptible: bool = False,
 ) -> Exploration:
-    """Breadth-first exploration of the LTS of ``node`` (compiled from ``model``)."""
+    """Breadth-first exploration of the LTS of ``node`` (compiled from ``model``).
+
+    ``timeout`` (seconds) is one more bound; with ``interruptible``, Ctrl-C
+    (KeyboardInterrupt) stops the exploration like a bound (``interrupted`` is set)
+    instead of propagating."""
     with deep_recursion():
         return _explore(node, model, timed, max_states, max_live, max_transitions, progress,
-                        compiler)
+                        compiler, timeout, interruptible)
 
 
 def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: int | None,
              max_transitions: int | None, progress: Progress | None,
-             compiler: Compiler | None) -> Exploration:
+             compiler: Compiler | None, timeout: float | None = None,
+             interruptible: bool = False) -> Exploration:
     if max_states < 1:
         raise ValueError("max_states must be at least 1")
     began = time.perf_counter()
+    deadline = None if timeout is None else began + timeout
+    interrupted = False
+    expanding = -1  # the state being expanded (its moves may be partly added)
     ctx = Ctx(timed=timed)
     uses_exists = bool(compiler and compiler.uses_exists)
     ins, outs = node.ins, node.outs
@@ -168,9 +180,9 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
     src_append, lab_append, dst_append = src.append, lab.append, dst.append
 
     def bfs() -> None:
-        nonlocal complete, reason, count
+        nonlocal complete, reason, count, expanding
         while queue:
-            s = queue.popleft()
+            s = expanding = queue.popleft()
             ts, slots = states[s]
             if ts[0] is CREATING:
                 for f in ts[1]:
@@ -251,6 +263,10 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
                 return
             if progress is not None and count % 5000 == 0:
                 progress(len(states), len(src), len(queue))
+            if deadline is not None and time.perf_counter() > deadline:
+                complete = False
+                reason = f"the time bound ({timeout:g} s) was reached"
+                return
     gc_was_on = gc.isenabled()
     gc.disable()  # states are acyclic tuples: collecting them is wasted work
     try:
@@ -261,6 +277,21 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
             except RecursionError:  # hashing a very deeply nested state
                 complete = False
                 reason = DEEP
+            except KeyboardInterrupt:
+                if not interruptible:
+                    raise
+                complete, interrupted = False, True
+                reason = "interrupted (Ctrl-C)"
+                if expanding >= 0:  # its moves may be in part only
+                    frontier.add(expanding)
+                # an add() cut short: keep what is whole
+                del states[len(status):]
+                n = min(len(src), len(lab), len(dst))
+                del src[n:], lab[n:], dst[n:]
+                kept = [q for q in queue if q < len(states)]
+                queue.clear()
+                queue.extend(kept)
+                break
     finally:
         if gc_was_on:
             gc.enable()
@@ -277,7 +308,7 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
     )
     problems = list(ctx.problems.items())
     return Exploration(lts, complete, reason, problems, states, ports,
-                       time.perf_counter() - began, frontier)
+                       time.perf_counter() - began, frontier, interrupted)
 
 
 def _status(ts: State) -> int:
