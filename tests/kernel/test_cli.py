@@ -52,7 +52,13 @@ def test_run_trace_timeline_and_conform(plan: Path, tmp_path: Path,
     assert "conforms" in out and "changed" not in err
     changed = tmp_path / "changed.rs"
     changed.write_text(plan.read_text() + "// edited\n")
-    assert main(["conform", str(changed), "Relay", str(trace)]) == 0
+    # a changed program is a failure, unless --allow-changed
+    assert main(["conform", str(changed), "Relay", str(trace)]) == 1
+    assert capsys.readouterr().out == (
+        f"{trace}: does NOT conform: {changed} has changed since the trace was recorded "
+        "(its SHA-256 differs from the trace's source_sha256); --allow-changed checks it "
+        "against the file as it is\n")
+    assert main(["conform", str(changed), "Relay", str(trace), "--allow-changed"]) == 0
     assert "has changed since the trace was recorded" in capsys.readouterr().err
     data = json.loads(trace.read_text())
     for e in data["events"]:

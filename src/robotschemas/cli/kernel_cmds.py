@@ -92,6 +92,9 @@ def register(sub: Any) -> None:
     p.add_argument("--timeout", type=positive, metavar="SECONDS",
                    help="stop checking after SECONDS; the answer is then inconclusive, "
                    "with how many labels were checked (Ctrl-C stops it the same way)")
+    p.add_argument("--allow-changed", action="store_true",
+                   help="check the trace even if FILE has changed since it was recorded "
+                   "(its SHA-256 differs from the trace's): otherwise that is a failure")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_importer_options(p)
     p.set_defaults(handler=cmd_conform)
@@ -268,8 +271,16 @@ def cmd_conform(args: argparse.Namespace) -> int:
                          f"'{trace.header.get('definition')}', not '{name}'\n")
     recorded = trace.header.get("source_sha256")
     if recorded and recorded != hashlib.sha256(loaded.source.encode()).hexdigest():
-        sys.stderr.write(f"rs: warning: {args.file} has changed since the trace was "
-                         "recorded (its SHA-256 differs from the trace's source_sha256)\n")
+        changed = (f"{args.file} has changed since the trace was recorded (its SHA-256 "
+                   "differs from the trace's source_sha256)")
+        if not args.allow_changed:
+            if args.json:
+                emit_json({"conforms": False, "message": changed, "changed": True})
+            else:
+                sys.stdout.write(f"{args.trace}: does NOT conform: {changed}; "
+                                 "--allow-changed checks it against the file as it is\n")
+            return 1
+        sys.stderr.write(f"rs: warning: {changed}; checked as --allow-changed asks\n")
     try:
         result = conforms(loaded.program, name, trace, term=term, max_states=args.max_states,
                           timeout=args.timeout, interruptible=True)
@@ -284,6 +295,10 @@ def cmd_conform(args: argparse.Namespace) -> int:
         lines = [f"{args.trace}: {verdict[result.conforms]}: {result.message}"]
         if result.event is not None:
             lines.append(f"  the event: {result.event}")
+        if result.trusted:
+            lines.append("  taken on trust: the insides of the Python schemas "
+                         f"{', '.join(result.trusted)} (when they read, write, log and "
+                         "end, and which values of their domains they write)")
         sys.stdout.write("\n".join(lines) + "\n")
     if result.interrupted:
         sys.stdout.flush()

@@ -43,6 +43,7 @@ from ..semantics.lts import OK, TICK
 from ..semantics.sequential import ZeroTimeLoop
 from ..syntax import ast as A
 from ..syntax.model import Model
+from ._structure import structure_problem, trusted_parts
 from ._trace import Trace
 
 __all__ = ["Conformance", "LabelStep", "conforms", "trace_labels"]
@@ -75,12 +76,15 @@ class Conformance:
     reached: tuple[str, ...] = ()
     #: stopped by Ctrl-C (``interruptible``): ``checked`` labels were checked
     interrupted: bool = False
+    #: the Python schemas whose insides were taken on trust (``_structure``)
+    trusted: list[str] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         return {"conforms": self.conforms, "message": self.message, "labels": len(self.labels),
                 "checked": self.checked, "failed_at": self.failed_at,
                 "label": self.labels[self.failed_at] if self.failed_at is not None else None,
-                "time": self.time, "event": self.event, "possible": self.possible}
+                "time": self.time, "event": self.event, "possible": self.possible,
+                "trusted": list(self.trusted)}
 
 
 def label_value(v: Value) -> str:
@@ -303,6 +307,25 @@ def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
     steps, status, _ = trace_labels(trace)
     labels = [s.label for s in steps]
     events = trace.events()
+    trusted = trusted_parts(events, model)
+    broken = structure_problem(events, trace.header, model)
+    if broken is not None:
+        at, why = broken
+        e = events[at]
+        return Conformance(False, labels, 0, f"event {at + 1} ({e['kind']} at t={e['t']:g}) "
+                           f"breaks the plan's structure: {why}", event=e,
+                           time=float(e["t"]), trusted=trusted)
+    result = _walk(node, model, compiler, steps, status, events, labels, max_states,
+                   max_live, timeout, interruptible)
+    result.trusted = trusted
+    return result
+
+
+def _walk(node: Node, model: Model, compiler: Compiler, steps: list[LabelStep],
+          status: str, events: list[dict[str, Any]], labels: list[str], max_states: int,
+          max_live: int | None, timeout: float | None, interruptible: bool
+          ) -> Conformance:
+    """The walk along the LTS of the module doc."""
     walker = _Walker(node, model, compiler, max_states, max_live, timeout)
     i = 0
     try:
