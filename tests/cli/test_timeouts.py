@@ -49,7 +49,7 @@ def test_a_timeout_that_is_not_reached_changes_nothing(
 def test_conform_stops_at_its_timeout(here: Path, capsys: pytest.CaptureFixture[str]) -> None:
     r = run(PLAN, "R", until=10, max_events=5_000)
     r.trace.save(here / "r.json")
-    assert main(["conform", "p.rs", "R", "r.json", "--timeout", "0.2"]) == 1
+    assert main(["conform", "p.rs", "R", "r.json", "--timeout", "0.2"]) == 3
     out = capsys.readouterr().out
     assert out.startswith("r.json: inconclusive: the time bound (--timeout) was reached; ")
     assert out.endswith(" labels checked, all possible so far\n")

@@ -16,6 +16,7 @@ from typing import Any
 from ..errors import RSError, RSStaticError, RSSyntaxError
 from ..expressions import format_value
 from .common import (
+    UNDECIDED,
     CommandError,
     add_importer_options,
     at_least_one,
@@ -304,4 +305,6 @@ def cmd_conform(args: argparse.Namespace) -> int:
         sys.stdout.flush()
         sys.stderr.write("rs: interrupted\n")
         return 130
+    if result.conforms is None:
+        return UNDECIDED  # no answer reached: a bound, --timeout
     return 0 if result.conforms else 1
