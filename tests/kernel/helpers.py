@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
+
+import pytest
 
 from robotschemas.kernel import RunResult, conforms, run
 
@@ -60,3 +63,13 @@ def assert_each_instance_ends_once(r: RunResult) -> None:
     ids = [e["id"] for e in r.trace.of_kind("create")]
     ends = [e["id"] for e in r.trace.of_kind("end")]
     assert sorted(ids) == sorted(ends), "some instance did not end exactly once"
+
+
+def plan_folder(folder: Path, monkeypatch: pytest.MonkeyPatch, plan: str,
+                schemas: str) -> Path:
+    """``folder`` as the working folder, holding ``p.rs`` (``plan``) and ``p.py``
+    (``schemas``), for tests of the command line."""
+    monkeypatch.chdir(folder)
+    (folder / "p.rs").write_text(plan)
+    (folder / "p.py").write_text(schemas)
+    return folder

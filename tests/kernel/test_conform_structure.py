@@ -14,6 +14,8 @@ from robotschemas.cli.main import main
 from robotschemas.kernel import Trace, run
 from robotschemas.kernel.conform import conforms
 
+from .helpers import plan_folder
+
 PLAN = """\
 port q: 0..1
 port x
@@ -39,10 +41,7 @@ async def idle(ctx):
 
 @pytest.fixture
 def here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "p.rs").write_text(PLAN)
-    (tmp_path / "p.py").write_text(SCHEMAS)
-    return tmp_path
+    return plan_folder(tmp_path, monkeypatch, PLAN, SCHEMAS)
 
 
 def _recorded(here: Path, name: str, capsys: pytest.CaptureFixture[str]) -> dict[str, Any]:

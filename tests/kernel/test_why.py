@@ -12,6 +12,8 @@ import pytest
 from robotschemas.cli.main import main
 from robotschemas.kernel import Trace, run
 
+from .helpers import plan_folder
+
 PLAN = """\
 schema Locate[obj]
 schema Grasp[i]
@@ -42,10 +44,7 @@ async def grasp(ctx, i):
 
 @pytest.fixture
 def here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "p.rs").write_text(PLAN)
-    (tmp_path / "p.py").write_text(SCHEMAS)
-    return tmp_path
+    return plan_folder(tmp_path, monkeypatch, PLAN, SCHEMAS)
 
 
 def _run(term: str, *more: str) -> list[str]:
