@@ -128,7 +128,8 @@ def test_a_delay_ends_when_its_time_is_up(here: Path,
             e["label"] = "DELAY[3]"  # ends by itself at t=2, after 2 units, not 3
     c = conforms(PLAN, None, Trace.from_json(data), term="DELAY[2] ; OUT[x, 1]")
     assert c.conforms is False
-    assert c.message.endswith("DELAY[3] (#1) created at t=0 ends by itself at t=2, not at t=3")
+    assert c.message.endswith("DELAY[3] (#1) created at t=0 ends by itself at t=2, not at "
+                              "t=3 (tick 3 after its creation)")
 
 
 def test_an_older_program_is_a_failure_unless_allowed(
@@ -144,3 +145,12 @@ def test_an_older_program_is_a_failure_unless_allowed(
     assert captured.err == ("rs: warning: p.rs has changed since the trace was recorded (its "
                             "SHA-256 differs from the trace's source_sha256); checked as "
                             "--allow-changed asks\n")
+
+
+def test_a_delay_created_between_ticks_ends_at_a_tick() -> None:
+    src = "port a, y\n"
+    term = "IN[a]<v> : DELAY[1]"
+    r = run(src, term=term, inputs=["a=1@1.5"])
+    ends = [e["t"] for e in r.trace.events() if e["kind"] == "end" and e["id"] == 2]
+    assert ends == [2.0]  # created at 1.5: the first tick after it is at 2
+    assert conforms(src, None, r.trace, term=term).conforms

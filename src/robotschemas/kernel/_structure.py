@@ -13,7 +13,8 @@ schemas' code, event by event:
   end before its parts, or have no end event of its own);
 * a ``kill`` ends its victims, alive until then, at its own time, with cause
   ``killed``;
-* a ``DELAY[t]`` that ends by itself does so ``ceil(t)`` time units after its creation;
+* in virtual time, a ``DELAY[t]`` that ends by itself does so at the ``ceil(t)``-th
+  time-unit boundary after its creation (created at 1.5, ``DELAY[1]`` ends at 2);
 * every value a Python schema writes lies in its port's domain (the semantics lets an
   abstract schema write nothing else; ``{0, 1}`` for a port declared without one).
 
@@ -81,7 +82,7 @@ def structure_problem(events: list[dict[str, Any]], header: dict[str, Any], mode
                 return i, (f"{_who(created[pid])} wrote {format_value(e['value'])} to port "
                            f"{e['port']}, outside its domain {_domain(domain)}")
         if kind == "end":
-            problem = _end_problem(e, created[pid])
+            problem = _end_problem(e, created[pid], header.get("clock") == "virtual")
             if problem:
                 return i, problem
             alive.discard(pid)
@@ -108,19 +109,20 @@ def structure_problem(events: list[dict[str, Any]], header: dict[str, Any], mode
     return None
 
 
-def _end_problem(e: dict[str, Any], made: dict[str, Any]) -> str:
+def _end_problem(e: dict[str, Any], made: dict[str, Any], virtual: bool) -> str:
     """What is wrong with the end ``e`` of the instance created by ``made`` (or '')."""
     if e["status"] not in ("ok", "abort", "stopped"):
         return f"{_who(made)} ends with the unknown status {e['status']!r}"
     match = DELAY_LABEL.match(str(made["label"]))
-    if made["name"] == "DELAY" and match and e["cause"] == "self":
-        try:
-            due = float(made["t"]) + max(0, math.ceil(float(match.group(1))))
+    if virtual and made["name"] == "DELAY" and match and e["cause"] == "self":
+        try:  # ticks are the whole-number times; DELAY[t <= 0] ends at once
+            n = math.ceil(float(match.group(1)))
+            due = float(made["t"]) if n <= 0 else math.floor(float(made["t"]) + 1e-9) + n
         except ValueError:
             return ""
         if abs(float(e["t"]) - due) > 1e-6:
             return (f"{made['label']} (#{e['id']}) created at t={made['t']:g} ends by "
-                    f"itself at t={e['t']:g}, not at t={due:g}")
+                    f"itself at t={e['t']:g}, not at t={due:g} (tick {n} after its creation)")
     return ""
 
 
