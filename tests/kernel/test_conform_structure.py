@@ -143,8 +143,7 @@ def test_an_older_program_is_a_failure_unless_allowed(
     captured = capsys.readouterr()
     assert captured.out.startswith("t.json: conforms")
     assert captured.err == ("rs: warning: p.rs has changed since the trace was recorded (its "
-                            "SHA-256 differs from the trace's source_sha256); checked as "
-                            "--allow-changed asks\n")
+                            "SHA-256 differs from the trace's source_sha256)\n")
 
 
 def test_a_delay_created_between_ticks_ends_at_a_tick() -> None:

@@ -82,7 +82,8 @@ class Conformance:
     def to_json(self) -> dict[str, Any]:
         return {"conforms": self.conforms, "message": self.message, "labels": len(self.labels),
                 "checked": self.checked, "failed_at": self.failed_at,
-                "label": self.labels[self.failed_at] if self.failed_at is not None else None,
+                "label": self.labels[self.failed_at] if self.failed_at is not None
+                and self.failed_at < len(self.labels) else None,
                 "time": self.time, "event": self.event, "possible": self.possible,
                 "trusted": list(self.trusted)}
 
@@ -315,13 +316,13 @@ def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
         return Conformance(False, labels, 0, f"event {at + 1} ({e['kind']} at t={e['t']:g}) "
                            f"breaks the plan's structure: {why}", event=e,
                            time=float(e["t"]), trusted=trusted)
-    result = _walk(node, model, compiler, steps, status, events, labels, max_states,
+    result = _walk(node, model, compiler, trace, steps, status, events, labels, max_states,
                    max_live, timeout, interruptible)
     result.trusted = trusted
     return result
 
 
-def _walk(node: Node, model: Model, compiler: Compiler, steps: list[LabelStep],
+def _walk(node: Node, model: Model, compiler: Compiler, trace: Trace, steps: list[LabelStep],
           status: str, events: list[dict[str, Any]], labels: list[str], max_states: int,
           max_live: int | None, timeout: float | None, interruptible: bool
           ) -> Conformance:
@@ -360,8 +361,10 @@ def _walk(node: Node, model: Model, compiler: Compiler, steps: list[LabelStep],
                            "labels checked, all possible so far", interrupted=True)
     want = "running" if status in ("running", "stuck") else status
     # the run's environment reads every output as soon as it is written, so at the end
-    # no output waits to be read
-    nout = len(walker.outs)
+    # no output waits to be read; a counterexample of rs verify is a run of the
+    # semantics, whose environment may leave outputs unread (docs/properties.md)
+    eager = not isinstance(trace.header.get("counterexample"), dict)
+    nout = len(walker.outs) if eager else 0
     reached = {_status_of(ts) for ts, slots in current
                if not nout or all(v is None for v in slots[-nout:])}
     if want not in reached:
