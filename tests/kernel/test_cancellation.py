@@ -33,7 +33,7 @@ def test_a_schema_that_swallows_cancellation_is_left_behind() -> None:
 
     r = _run(stubborn, "S # DELAY[2]")
     assert (r.status, r.time) == ("ok", 2.0)  # type: ignore[attr-defined]
-    assert r.left_behind == ["schema S (instance #1)"]  # type: ignore[attr-defined]
+    assert r.left_behind == ["S (schema S, instance 1)"]  # type: ignore[attr-defined]
 
 
 def test_a_schema_that_stops_when_cancelled_is_not_reported() -> None:
@@ -78,4 +78,6 @@ def test_a_task_a_schema_left_running_is_reported() -> None:
         await ctx.sleep(1)
 
     r = _run(careless, "S")
-    assert (r.status, r.stray_tasks, r.left_behind) == ("ok", ["watchdog"], [])  # type: ignore
+    assert (r.status, r.left_behind) == ("ok", [])  # type: ignore[attr-defined]
+    assert r.stray_tasks == [  # type: ignore[attr-defined]
+        "task watchdog (running forever()), started by S (schema S, instance 1)"]

@@ -108,8 +108,12 @@ def test_the_event_limit_stops_a_streamed_run_where_it_stops_in_memory(
     quiet = run(src, "Ping", max_events=500, trace=False)
     assert full.reason.startswith("event limit") and full.status == "running"
     _same_run(full, streamed)
-    _same_run(full, quiet)
     assert Trace.load(path).events() == full.trace.events()
+    # with the trace off the events left out cannot be cut: the run stops after the
+    # step that reached the bound, so it may keep that step's output (docs/kernel.md)
+    assert (quiet.status, quiet.reason) == (full.status, full.reason)
+    assert quiet.outputs[:len(full.outputs)] == full.outputs
+    assert len(quiet.outputs) <= len(full.outputs) + 1
 
 
 def test_a_quiet_trace_cannot_be_checked_nor_drawn(tmp_path: Path,

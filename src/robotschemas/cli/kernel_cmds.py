@@ -17,6 +17,7 @@ from typing import Any
 from ..errors import RSError, RSStaticError, RSSyntaxError
 from ..expressions import format_value
 from .common import (
+    UNDECIDED,
     CommandError,
     add_importer_options,
     at_least_one,
@@ -35,6 +36,9 @@ __all__ = ["TRACE_OFF", "register"]
 
 #: ``rs run --trace off``: no trace file, and only inputs, outputs, errors, notes kept
 TRACE_OFF = "off"
+
+#: how many errors and notes the text report shows (--json and --trace have them all)
+MAX_SHOWN = 20
 
 
 def register(sub: Any) -> None:
@@ -78,6 +82,9 @@ def register(sub: Any) -> None:
                    help="with --serve: the port (default: any free one)")
     p.add_argument("--serve-for", type=non_negative, metavar="S",
                    help="with --serve: stop serving S seconds after the run ends")
+    p.add_argument("--log", action="store_true",
+                   help="print every event as a line as it happens (kernel time and wall "
+                   "time; on stderr with --json)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_importer_options(p)
     p.set_defaults(handler=cmd_run)
@@ -92,6 +99,12 @@ def register(sub: Any) -> None:
     p.add_argument("--max-states", type=at_least_one, default=200_000, metavar="N",
                    help="states reachable between two labels before giving up "
                    "(default 200000)")
+    p.add_argument("--timeout", type=positive, metavar="SECONDS",
+                   help="stop checking after SECONDS; the answer is then inconclusive, "
+                   "with how many labels were checked (Ctrl-C stops it the same way)")
+    p.add_argument("--allow-changed", action="store_true",
+                   help="check the trace even if FILE has changed since it was recorded "
+                   "(its SHA-256 differs from the trace's): otherwise that is a failure")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_importer_options(p)
     p.set_defaults(handler=cmd_conform)
@@ -133,10 +146,15 @@ def cmd_run(args: argparse.Namespace) -> int:
     live: Any = None
     if args.serve:
         live = _live_server(args, loaded)
-    elif args.realtime and not args.json and sys.stderr.isatty():
+    elif args.realtime and not args.json and not args.log and sys.stderr.isatty():
         from ..kernel._live import LiveView
 
         live = LiveView()
+    observer = live
+    if args.log:
+        from ..kernel._log import EventLog, Observers
+
+        observer = Observers(live, EventLog(sys.stderr if args.json else sys.stdout))
     try:
         with contextlib.ExitStack() as stack:
             stream = stack.enter_context(outputs.target("--trace")) \
@@ -145,7 +163,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                          seed=args.seed, until=until, realtime=args.realtime,
                          time_scale=args.time_scale, inputs=inputs,
                          ran_mean=args.ran_mean, max_events=args.max_events,
-                         file=loaded.path, source=loaded.source, observer=live,
+                         file=loaded.path, source=loaded.source, observer=observer,
                          trace=not trace_off, trace_to=stream)
     except RSStaticError as e:
         if args.serve:
@@ -180,6 +198,14 @@ def cmd_run(args: argparse.Namespace) -> int:
         wrote.append(f"timeline {args.timeline}")
     for w in result.warnings:
         sys.stderr.write(f"rs: warning: {w}\n")
+    for task in result.left_behind:
+        sys.stderr.write(f"rs: warning: {task} ignored its cancellation and was still "
+                         "running after the run ended; it was left behind\n")
+    for task in result.stray_tasks:
+        if task not in result.left_behind:
+            sys.stderr.write(f"rs: warning: {task} was still running when the run ended "
+                             "(a task a schema started and did not wait for); it was "
+                             "cancelled\n")
     if args.json:
         emit_json(result.to_json())
     else:
@@ -191,6 +217,9 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         sys.stdout.flush()
         linger(live, args.serve_for)
+    if result.status == "interrupted":  # Ctrl-C: what happened so far is written
+        sys.stderr.write("rs: interrupted\n")
+        return 130
     # 0: ended ok, or still running at --until; 1: abort, stuck, or stopped by a bound
     # (livelock, event limit) before --until
     done = result.status == "ok" or (result.status == "running" and result.reason == "until")
@@ -273,11 +302,13 @@ def _what(trace: Any) -> str:
 
 
 def _print_run(args: argparse.Namespace, r: Any, wrote: list[str]) -> None:
+    from ..kernel._why import part_text
+
     what = args.name or "the term"
     clock = f"real time, {args.time_scale:g} s per unit" if args.realtime else "virtual time"
     out = [f"{what}: {r.status} at t={r.time:g} (seed {r.seed}, {clock}, {r.events} events)"]
     if r.reason and r.reason != "until":
-        out.append(f"  stopped: {r.reason}")
+        out.append(f"  {'why' if r.cause is not None else 'stopped'}: {r.reason}")
     if r.bindings:
         out.append("  bindings: " + ", ".join(f"{k}={format_value(v)}"
                                               for k, v in sorted(r.bindings.items())))
@@ -286,8 +317,17 @@ def _print_run(args: argparse.Namespace, r: Any, wrote: list[str]) -> None:
         out.append("  outputs: " + ", ".join(
             f"{o['port']}!{format_value(o['value'])}@{o['time']:g}" for o in shown)
             + (f" ... ({len(r.outputs)} in all)" if len(r.outputs) > len(shown) else ""))
-    for e in r.errors:
-        out.append(f"  error in instance {e['id']}: {e['message']}")
+    for e in r.errors[:MAX_SHOWN]:
+        who = f" in {part_text(e['who'])}" if e["who"] is not None else ""
+        out.append(f"  error{who} at t={e['time']:g}: {e['message']}")
+    if len(r.errors) > MAX_SHOWN:
+        out.append(f"  ... ({len(r.errors)} errors in all: --json or --trace has them)")
+    for n in r.notes[:MAX_SHOWN]:
+        who = f" from {part_text(n['who'])}" if n["who"] is not None else \
+            " from the environment"
+        out.append(f"  note{who} at t={n['time']:g}: {n['message']}")
+    if len(r.notes) > MAX_SHOWN:
+        out.append(f"  ... ({len(r.notes)} notes in all: --json or --trace has them)")
     if r.status == "stuck":
         out.append("  nothing can happen any more; waiting:")
         for w in r.waiting[:30]:
@@ -306,9 +346,21 @@ def cmd_conform(args: argparse.Namespace) -> int:
     trace = Trace.load(args.trace)
     name = None if args.name == "-" else args.name
     term = trace.header.get("term") if name is None else None
-    _warn_if_other(trace, name, args.file, loaded.source)
+    recorded = trace.header.get("source_sha256")
+    if recorded and recorded != hashlib.sha256(loaded.source.encode()).hexdigest() \
+            and not args.allow_changed:
+        changed = (f"{args.file} has changed since the trace was recorded (its SHA-256 "
+                   "differs from the trace's source_sha256)")
+        if args.json:
+            emit_json({"conforms": False, "message": changed, "changed": True})
+        else:
+            sys.stdout.write(f"{args.trace}: does NOT conform: {changed}; "
+                             "--allow-changed checks it against the file as it is\n")
+        return 1
+    _warn_if_other(trace, name, args.file, loaded.source)  # (a change --allow-changed lets)
     try:
-        result = conforms(loaded.program, name, trace, term=term, max_states=args.max_states)
+        result = conforms(loaded.program, name, trace, term=term, max_states=args.max_states,
+                          timeout=args.timeout, interruptible=True)
     except RSStaticError as e:
         report_target_errors(e.diagnostics, loaded, term)
     except RSError as e:
@@ -320,5 +372,15 @@ def cmd_conform(args: argparse.Namespace) -> int:
         lines = [f"{args.trace}: {verdict[result.conforms]}: {result.message}"]
         if result.event is not None:
             lines.append(f"  the event: {result.event}")
+        if result.trusted:
+            lines.append("  taken on trust: the insides of the Python schemas "
+                         f"{', '.join(result.trusted)} (when they read, write, log and "
+                         "end, and which values of their domains they write)")
         sys.stdout.write("\n".join(lines) + "\n")
+    if result.interrupted:
+        sys.stdout.flush()
+        sys.stderr.write("rs: interrupted\n")
+        return 130
+    if result.conforms is None:
+        return UNDECIDED  # no answer reached: a bound, --timeout
     return 0 if result.conforms else 1

@@ -47,7 +47,7 @@ __all__ = ["FLUSH_SLOTS", "RESULT_FIELDS", "TraceWriter", "streaming"]
 #: slots of the kernel's flat record written out at once (about 10,000 events)
 FLUSH_SLOTS = 1 << 16
 #: the header fields known only when the run is over: the result line's
-RESULT_FIELDS = ("status", "reason", "time", "bindings", "waiting")
+RESULT_FIELDS = ("status", "reason", "cause", "time", "bindings", "waiting")
 
 _ENCODE = json.JSONEncoder(separators=(",", ":"), ensure_ascii=False).encode
 

@@ -43,6 +43,7 @@ from ..semantics.lts import OK, TICK
 from ..semantics.sequential import ZeroTimeLoop
 from ..syntax import ast as A
 from ..syntax.model import Model
+from ._structure import structure_problem, trusted_parts
 from ._trace import RECORDED_OUTPUTS, Trace
 
 __all__ = ["Conformance", "LabelStep", "conforms", "trace_labels"]
@@ -73,13 +74,18 @@ class Conformance:
     possible: list[str] = field(default_factory=list)
     #: the statuses the semantics allows after the whole trace (when it got there)
     reached: tuple[str, ...] = ()
+    #: stopped by Ctrl-C (``interruptible``): ``checked`` labels were checked
+    interrupted: bool = False
+    #: the Python schemas whose insides were taken on trust (``_structure``)
+    trusted: list[str] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         return {"conforms": self.conforms, "message": self.message, "labels": len(self.labels),
                 "checked": self.checked, "failed_at": self.failed_at,
                 "label": self.labels[self.failed_at] if self.failed_at is not None
                 and self.failed_at < len(self.labels) else None,
-                "time": self.time, "event": self.event, "possible": self.possible}
+                "time": self.time, "event": self.event, "possible": self.possible,
+                "trusted": list(self.trusted)}
 
 
 def label_value(v: Value) -> str:
@@ -274,27 +280,29 @@ def _status_of(ts: State) -> str:
 def conforms(program: str | A.Program, name: str | None, trace: Trace, *,
              term: str | None = None, max_states: int = 200_000,
              max_live: int | None = 1_000, timeout: float | None = None,
-             file: str | None = None, options: Mapping[str, Any] | None = None
-             ) -> Conformance:
+             file: str | None = None, options: Mapping[str, Any] | None = None,
+             interruptible: bool = False) -> Conformance:
     """Whether ``trace`` (recorded by the kernel) is a behaviour of definition ``name``
     (or of ``term``) of ``program``, in the timed semantics.  ``max_states`` bounds the
     states reachable between two labels, ``max_live`` the live instances of one state,
-    ``timeout`` the seconds the check may take; passing a bound is inconclusive.  Text
-    read from a ``file`` of another notation (a ``.xml`` tree) goes through its front
-    end.  A trace recorded with the trace off (``run(..., trace=False)``) lacks the
-    transfers the check needs, and is refused."""
+    ``timeout`` the seconds the check may take; passing a bound is inconclusive, and so
+    is Ctrl-C with ``interruptible`` (``interrupted`` is then set).  Text read from a
+    ``file`` of another notation (a ``.xml`` tree) goes through its front end.  A trace
+    recorded with the trace off (``run(..., trace=False)``) lacks the transfers the
+    check needs, and is refused."""
     if trace.header.get("recorded") == RECORDED_OUTPUTS:
         raise RSError("this trace was recorded with the trace off (only inputs and "
                       "outputs): it cannot be checked; run again with the full trace")
     prog = read_source(file or "<input>", program, options).program \
         if isinstance(program, str) else program
     with deep_recursion():
-        return _conforms(prog, name, trace, term, max_states, max_live, timeout)
+        return _conforms(prog, name, trace, term, max_states, max_live, timeout,
+                         interruptible)
 
 
 def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
-              max_states: int, max_live: int | None, timeout: float | None
-              ) -> Conformance:
+              max_states: int, max_live: int | None, timeout: float | None,
+              interruptible: bool = False) -> Conformance:
     if name is None and term is None:
         name = trace.header.get("definition")
         if name is None:
@@ -305,7 +313,27 @@ def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
     steps, status, _ = trace_labels(trace)
     labels = [s.label for s in steps]
     events = trace.events()
+    trusted = trusted_parts(events, model)
+    broken = structure_problem(events, trace.header, model)
+    if broken is not None:
+        at, why = broken
+        e = events[at]
+        return Conformance(False, labels, 0, f"event {at + 1} ({e['kind']} at t={e['t']:g}) "
+                           f"breaks the plan's structure: {why}", event=e,
+                           time=float(e["t"]), trusted=trusted)
+    result = _walk(node, model, compiler, trace, steps, status, events, labels, max_states,
+                   max_live, timeout, interruptible)
+    result.trusted = trusted
+    return result
+
+
+def _walk(node: Node, model: Model, compiler: Compiler, trace: Trace, steps: list[LabelStep],
+          status: str, events: list[dict[str, Any]], labels: list[str], max_states: int,
+          max_live: int | None, timeout: float | None, interruptible: bool
+          ) -> Conformance:
+    """The walk along the LTS of the module doc."""
     walker = _Walker(node, model, compiler, max_states, max_live, timeout)
+    i = 0
     try:
         current = walker.closure(walker.initial())
         if current is None:
@@ -313,7 +341,9 @@ def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
         for i, step in enumerate(steps):
             nxt = walker.closure(walker.after(current, step.label))
             if nxt is None:
-                return Conformance(None, labels, i, walker.why, i, time=step.time)
+                return Conformance(None, labels, i, f"{walker.why}; {i} of {len(labels)} "
+                                   "labels checked, all possible so far", i,
+                                   time=step.time)
             if not nxt:
                 possible = walker.observable(current)
                 event = events[step.event] if step.event >= 0 else None
@@ -329,6 +359,11 @@ def _conforms(prog: A.Program, name: str | None, trace: Trace, term: str | None,
     except RecursionError:
         return Conformance(None, labels, 0, "the states of the semantics "
                            "along this run nest too deeply to explore")
+    except KeyboardInterrupt:
+        if not interruptible:
+            raise
+        return Conformance(None, labels, i, f"interrupted (Ctrl-C): {i} of {len(labels)} "
+                           "labels checked, all possible so far", interrupted=True)
     want = "running" if status in ("running", "stuck") else status
     # the run's environment reads every output as soon as it is written, so at the end
     # no output waits to be read; a counterexample of rs verify is a run of the

@@ -188,6 +188,8 @@ class Exploration:
     ports: tuple[str, ...] = ()
     seconds: float = 0.0
     frontier: set[int] = field(default_factory=set)
+    #: stopped by Ctrl-C (``interruptible``): what was explored so far, incomplete
+    interrupted: bool = False
 
     def describe(self, state: int) -> str:
         """A readable description of LTS state ``state``."""
@@ -218,19 +220,29 @@ def explore(
     max_transitions: int | None = 20_000_000,
     progress: Progress | None = None,
     compiler: Compiler | None = None,
+    timeout: float | None = None,
+    interruptible: bool = False,
 ) -> Exploration:
-    """Breadth-first exploration of the LTS of ``node`` (compiled from ``model``)."""
+    """Breadth-first exploration of the LTS of ``node`` (compiled from ``model``).
+
+    ``timeout`` (seconds) is one more bound; with ``interruptible``, Ctrl-C
+    (KeyboardInterrupt) stops the exploration like a bound (``interrupted`` is set)
+    instead of propagating."""
     with deep_recursion():
         return _explore(node, model, timed, max_states, max_live, max_transitions, progress,
-                        compiler)
+                        compiler, timeout, interruptible)
 
 
 def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: int | None,
              max_transitions: int | None, progress: Progress | None,
-             compiler: Compiler | None) -> Exploration:
+             compiler: Compiler | None, timeout: float | None = None,
+             interruptible: bool = False) -> Exploration:
     if max_states < 1:
         raise ValueError("max_states must be at least 1")
     began = time.perf_counter()
+    deadline = None if timeout is None else began + timeout
+    interrupted = False
+    expanding = -1  # the state being expanded (its moves may be partly added)
     space = successors(node, model, timed=timed, max_live=max_live, compiler=compiler)
     moves_of = space.moves
     root = space.initial
@@ -251,9 +263,9 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
     states_append, status_append, queue_append = states.append, status.append, queue.append
 
     def bfs() -> None:
-        nonlocal complete, reason, count
+        nonlocal complete, reason, count, expanding
         while queue:
-            s = queue.popleft()
+            s = expanding = queue.popleft()
             try:
                 moves = moves_of(states[s])
             except Unexpandable as e:
@@ -289,6 +301,10 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
                 return
             if progress is not None and count % 5000 == 0:
                 progress(len(states), len(src), len(queue))
+            if deadline is not None and time.perf_counter() > deadline:
+                complete = False
+                reason = f"the time bound ({timeout:g} s) was reached"
+                return
     gc_was_on = gc.isenabled()
     gc.disable()  # states are acyclic tuples: collecting them is wasted work
     try:
@@ -299,6 +315,20 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
             except RecursionError:  # hashing a very deeply nested state
                 complete = False
                 reason = DEEP
+            except KeyboardInterrupt:
+                if not interruptible:
+                    raise
+                complete, interrupted = False, True
+                reason = "interrupted (Ctrl-C)"
+                # a state or transition cut short: keep what is whole; states are
+                # expanded in the order found, so the one being expanded (its moves may
+                # be in part only) and all after it are unexpanded
+                del states[len(status):]
+                n = min(len(src), len(lab), len(dst))
+                del src[n:], lab[n:], dst[n:]
+                frontier.update(range(max(expanding, 0), len(states)))
+                queue.clear()
+                break
     finally:
         if gc_was_on:
             gc.enable()
@@ -315,7 +345,7 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
     )
     problems = list(space.ctx.problems.items())
     return Exploration(lts, complete, reason, problems, states, space.ports,
-                       time.perf_counter() - began, frontier)
+                       time.perf_counter() - began, frontier, interrupted)
 
 
 def root_status(rs: RootState) -> int:
