@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 from equivalence_strategies import ltss, same_lts
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -17,6 +18,8 @@ from robotschemas.equivalence import (
     partition,
 )
 from robotschemas.semantics.lts import LTS, OK
+
+pytestmark = pytest.mark.usefixtures("backend")
 
 TAU_HEAVY = ("a", "tau", "tau", "b")
 

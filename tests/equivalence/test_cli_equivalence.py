@@ -15,6 +15,8 @@ from robotschemas.equivalence import METHODS, read_aut, write_aut
 from robotschemas.equivalence._common import EQUIVALENCES, reachable
 from robotschemas.semantics.lts import LTS, OK
 
+pytestmark = pytest.mark.usefixtures("backend")
+
 PAPER = str(Path(__file__).resolve().parents[2] / "examples" / "paper.rs")
 
 

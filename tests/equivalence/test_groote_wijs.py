@@ -16,6 +16,8 @@ from robotschemas.equivalence._kripke import kripke
 from robotschemas.equivalence.groote_wijs import groote_wijs, groote_wijs_with_work
 from robotschemas.semantics.lts import ABORT, LTS, OK, RUNNING
 
+pytestmark = pytest.mark.usefixtures("backend")
+
 TAU_HEAVY = ("a", "tau", "tau", "b")
 WITH_TICKS = ("a", "tau", "tick", "b")
 

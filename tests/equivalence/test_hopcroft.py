@@ -21,6 +21,8 @@ from robotschemas.equivalence.hopcroft import (
 )
 from robotschemas.semantics.lts import LTS, OK
 
+pytestmark = pytest.mark.usefixtures("backend")
+
 
 def random_lts(n: int, seed: int) -> LTS:
     return _generators().random_lts(n, seed)  # type: ignore[no-any-return]

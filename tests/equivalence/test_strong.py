@@ -19,6 +19,8 @@ from robotschemas.equivalence import (
 )
 from robotschemas.semantics.lts import ABORT, LTS, OK
 
+pytestmark = pytest.mark.usefixtures("backend")
+
 
 @settings(max_examples=150, deadline=None)
 @given(ltss(), ltss(max_states=4).map(lambda x: x.num_states % 2 == 0))

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from robotschemas.equivalence._accel import native
 from robotschemas.semantics.lts import ABORT, LTS, OK, RUNNING, TAU
 
 from ..errors import RSTypeError, RSValueError
@@ -174,6 +175,12 @@ def gather_ranges(starts: IntArray, lengths: IntArray) -> tuple[IntArray, IntArr
 def reachable(lts: LTS) -> BoolArray:
     """Which states are reachable from the initial state."""
     n = lts.num_states
+    core = native()
+    if core is not None:
+        seen_out = np.empty(n, dtype=np.bool_)
+        core.reachable(lts.initial, np.ascontiguousarray(lts.src, dtype=np.int64),
+                       np.ascontiguousarray(lts.dst, dtype=np.int64), seen_out)
+        return seen_out
     order, offsets = csr(lts.src, n)
     dst = lts.dst[order]
     seen = np.zeros(n, dtype=np.bool_)

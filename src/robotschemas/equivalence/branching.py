@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from robotschemas.equivalence._accel import native
 from robotschemas.equivalence._common import (
     IntArray,
     canonical,
@@ -57,6 +58,12 @@ __all__ = ["BranchingSignatures", "branching_signature", "collapse_tau_cycles"]
 
 def tau_sccs(n: int, src: IntArray, dst: IntArray) -> IntArray:
     """Strongly connected components (iterative Tarjan); component id per node."""
+    core = native()
+    if core is not None:
+        comp_out = np.empty(n, dtype=np.int64)
+        core.sccs(np.ascontiguousarray(src, dtype=np.int64),
+                  np.ascontiguousarray(dst, dtype=np.int64), comp_out)
+        return comp_out
     order, off = csr(src, n)
     succ: list[int] = dst[order].tolist()
     first: list[int] = off.tolist()

@@ -75,6 +75,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from robotschemas.equivalence._accel import native
 from robotschemas.equivalence._common import (
     BoolArray,
     IntArray,
@@ -120,8 +121,15 @@ def groote_wijs_with_work(lts: LTS, *, ignore_status: bool = False) -> tuple[Int
     check_bool(ignore_status, "ignore_status")
     small, where = collapse_tau_cycles(lts, ignore_status)
     k = kripke(small, ignore_status)
-    blk, work = _refine(k.n, k.src, k.dst, k.candidate, k.initial)
-    states = np.asarray(blk[: small.num_states], dtype=np.int64)
+    core = native()
+    if core is not None:
+        nodes = np.empty(k.n, dtype=np.int64)
+        work = core.groote_wijs(np.ascontiguousarray(k.src), np.ascontiguousarray(k.dst),
+                                np.ascontiguousarray(k.candidate), k.initial, nodes)
+        states = nodes[: small.num_states]
+    else:
+        blk, work = _refine(k.n, k.src, k.dst, k.candidate, k.initial)
+        states = np.asarray(blk[: small.num_states], dtype=np.int64)
     return canonical(states[where]), work
 
 

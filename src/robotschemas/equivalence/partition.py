@@ -14,8 +14,8 @@ state is in a processed ``B`` at most ``log2 n`` times, so the whole run costs
 partition in the style of Valmari & Lehtinen (2008): one array of states in which every
 block is a contiguous slice, marked states moved to the front of their slice.
 
-Pure Python over lists: the asymptotically optimal reference; for big inputs the numpy
-signature refinement of :mod:`.signature` is faster in practice.
+The native core (:mod:`._accel`) runs a C port of :func:`refine_from`, step for step;
+the Python code over lists is the fallback and the reference the tests hold it to.
 
 Examples
 --------
@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from robotschemas.equivalence._accel import native
 from robotschemas.equivalence._common import (
     IntArray,
     canonical,
@@ -110,6 +111,10 @@ class _Blocks:
         return made
 
 
+def _c64(values: IntArray) -> IntArray:
+    return np.ascontiguousarray(values, dtype=np.int64)
+
+
 def paige_tarjan(lts: LTS, *, ignore_status: bool = False) -> IntArray:
     """Strong bisimilarity classes by the O(m log n) Paige–Tarjan–Fernandez algorithm.
 
@@ -144,6 +149,12 @@ def refine_from(lts: LTS, start: IntArray) -> IntArray:
     bisimilarity, as every partition that a refinement algorithm reaches on its way
     is: the result is then the bisimilarity classes.
     """
+    core = native()
+    if core is not None:
+        out = np.empty(lts.num_states, dtype=np.int64)
+        core.paige_tarjan(len(lts.labels), _c64(lts.src), _c64(lts.lab), _c64(lts.dst),
+                          canonical(start), out)
+        return canonical(out)
     n, m = lts.num_states, lts.num_transitions
     blocks = _Blocks(canonical(start))
     src: list[int] = lts.src.tolist()
