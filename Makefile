@@ -9,7 +9,7 @@ SYSSTAMP := $(VENV)/.system-stamp
 
 setup: $(STAMP) $(SYSSTAMP)
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml $(wildcard src/robotschemas/equivalence/csrc/*)
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	@$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]'
 	@touch $(STAMP)
@@ -36,6 +36,7 @@ lint: setup
 	$(BIN)/mypy
 
 bench: setup
+	@$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev,bench]'
 	@$(BIN)/python tools/system_deps.py spin:spin
 	@$(BIN)/python -m bench
 

@@ -68,6 +68,7 @@ MCRL2_PROCESS = {
     ("strong", "blown-up", 100_000): 0.35,
     ("strong", "random", 1_000_000): 10.9,
     ("strong", "blown-up", 1_000_000): 5.8,
+    ("branching", "random", 100_000): 1.3,
     ("branching", "random", 1_000_000): 12.5,
 }
 

@@ -9,22 +9,23 @@ Inputs (seeded, see ``bench/_lts_gen.py``), at 10^4, 10^5 and 10^6 states:
   equal that of the small LTS, which is checked.
 
 Measured, each run in a fresh worker subprocess: ``minimize(lts)`` with the default
-method (``hopcroft``: batched Paige–Tarjan over numpy, O(m log n) gathered work), with
-``method="signature"`` (numpy signature refinement, the previous default) and with
-``method="paige-tarjan"`` (pure-Python Paige–Tarjan, O(m log n)), and bispy's
-Paige–Tarjan (PyPI ``bispy``, installed into this venv if missing) on the standard
-encoding of the LTS as an unlabelled graph: one extra node per transition, initial
-partition separating states by status and transition nodes by label; only blocks of
-original states are counted. Times are the median of ``--repeat`` runs (default 3) up to
-10^5 states and one run at 10^6; bispy runs ``--repeat`` times at 10^4, once at 10^5
-(about 1.5 minutes each) and not above ``--bispy-max`` states (default 10^5). Only the
-algorithm call is timed (not building the LTS or bispy's networkx graph). Memory is the
-peak RSS of the worker process (its ``getrusage(RUSAGE_SELF).ru_maxrss`` at exit:
-interpreter, numpy, the generated LTS and the algorithm) and, in brackets, the growth of
-that peak during the timed call. The targets are checked for the default method and for
-``signature``. Branching minimisation is timed at 10^4 and 10^5 (no target), with the
-default method and with ``groote-wijs`` (O(m (log n + log |Act|)), pure Python; one run
-at 10^5).
+method (``paige-tarjan``, the C Paige–Tarjan of the native core, O(m log n); without the
+core ``hopcroft``), with ``method="signature"`` (numpy signature refinement) and with
+``method="hopcroft"`` (batched Paige–Tarjan over numpy, O(m log n) gathered work), and
+bispy's Paige–Tarjan (PyPI ``bispy``, the ``bench`` extra that ``make bench`` installs)
+on the standard encoding of the LTS as an unlabelled graph: one extra node per
+transition, initial partition separating states by status and transition nodes by
+label; only blocks of original states are counted. Times are the median of ``--repeat``
+runs (default 3) up to 10^5 states and one run at 10^6; bispy runs ``--repeat`` times at
+10^4, once at 10^5 (about 1.5 minutes each) and not above ``--bispy-max`` states
+(default 10^5). Only the algorithm call is timed (not building the LTS or bispy's
+networkx graph). Memory is the peak RSS of the worker process (its
+``getrusage(RUSAGE_SELF).ru_maxrss`` at exit: interpreter, numpy, the generated LTS and
+the algorithm) and, in brackets, the growth of that peak during the timed call. The
+targets are checked for the default method and for ``signature``. Branching
+minimisation is timed at 10^4 and 10^5 (no target), with the default method
+(``hybrid``: signature rounds handed over to Groote–Wijs) and with ``groote-wijs``
+(O(m (log n + log |Act|)), native when the core is built; one run at 10^5).
 
 Run: ``python bench/bench_minimize.py`` or ``python -m bench --only minimize``
 (``--sizes 1e4,1e5``, ``--repeat``, ``--bispy-max``, ``--quick``).  Exit code 0 when
@@ -154,17 +155,9 @@ def _run(kind: str, n: int, tool: str, repeat: int, timeout: float,
     return out
 
 
-def _have_bispy(install: bool) -> bool:
-    if importlib.util.find_spec("bispy") is not None:
-        return True
-    if not install:
-        return False
-    print("installing bispy into this venv (python -m pip install bispy) ...", flush=True)
-    code = subprocess.call(
-        [sys.executable, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", "bispy"]
-    )
-    importlib.invalidate_caches()
-    return code == 0 and importlib.util.find_spec("bispy") is not None
+def _have_bispy() -> bool:
+    """Whether the peer is installed (the ``bench`` extra: ``make bench`` installs it)."""
+    return importlib.util.find_spec("bispy") is not None
 
 
 def _fmt(r: dict[str, Any] | None) -> str:
@@ -253,7 +246,7 @@ def _mcrl2_section(folder: Path, args: argparse.Namespace,
         out = str(folder / "out.aut")
         base = ["minimize", str(path), "--equiv", eq, "--aut", out, "--json"]
         ours = _mp.process(base, repeat)
-        good = "hopcroft" if eq == "strong" else "groote-wijs"
+        good = "paige-tarjan" if eq == "strong" else "groote-wijs"
         bound = None
         if eq == "strong" or n <= args.gw_max:
             bound = _mp.process([*base[:-1], "--method", good, "--json"],
@@ -285,8 +278,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=3, help="runs per figure up to 1e5 states")
     ap.add_argument("--bispy-max", type=float, default=1e5, help="largest size bispy runs on")
     ap.add_argument("--bispy-timeout", type=float, default=400.0, help="seconds per bispy run")
-    ap.add_argument("--no-install", action="store_true", help="do not pip install bispy")
-    ap.add_argument("--no-pt", action="store_true", help="skip the Paige-Tarjan runs")
+    ap.add_argument("--no-pt", action="store_true", help="skip the hopcroft runs")
     ap.add_argument("--no-hopcroft", action="store_true",
                     help="skip the runs of the other numpy method (signature)")
     ap.add_argument("--quick", action="store_true", help="sizes 1e4 only, one run each")
@@ -298,7 +290,7 @@ def main(argv: list[str] | None = None) -> int:
                     "transitions)")
     ap.add_argument("--process-max", type=float, default=1e6,
                     help="largest LTS of the comparison with mCRL2's figures")
-    ap.add_argument("--gw-max", type=float, default=1e5,
+    ap.add_argument("--gw-max", type=float, default=1e6,
                     help="largest LTS that groote-wijs runs on as a whole process")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     ap.add_argument(_mp.WORKER, dest="process_worker", help=argparse.SUPPRESS)
@@ -311,9 +303,10 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     sizes = [10_000] if args.quick else [int(float(x)) for x in args.sizes.split(",")]
     repeat = 1 if args.quick else args.repeat
-    bispy = _have_bispy(not args.no_install)
+    bispy = _have_bispy()
     if not bispy:
-        print("note: bispy is not available; the peer comparison is skipped", flush=True)
+        print("note: bispy is not installed (pip install -e '.[bench]', as make bench does); "
+              "the peer comparison is skipped", flush=True)
     process_targets: list[tuple[str, bool | None]] = []
     if not args.no_process:
         process_targets = _process_section(args, repeat, bispy)
@@ -326,7 +319,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     head = (
         f"{'size':>8} {'kind':>9} {'states':>8} {'trans':>8} {'blocks':>7}  "
-        f"{'default (hopcroft)':>22}  {'signature':>22}  {'paige-tarjan':>22}  "
+        f"{'default':>22}  {'signature':>22}  {'hopcroft':>22}  "
         f"{'bispy':>22}  {'bispy/ours':>10}"
     )
     print(head)
@@ -342,7 +335,7 @@ def main(argv: list[str] | None = None) -> int:
                 checks.append((f"default method runs on {kind} {n}", False))
                 continue
             hop = None if args.no_hopcroft else _run(kind, n, "strong:signature", reps, 3600)
-            pt = None if args.no_pt else _run(kind, n, "strong:paige-tarjan", reps, 3600)
+            pt = None if args.no_pt else _run(kind, n, "strong:hopcroft", reps, 3600)
             peer = None
             if bispy and n <= args.bispy_max:
                 peer = _run(kind, n, "bispy", reps if n <= 10_000 else 1, args.bispy_timeout)
@@ -364,7 +357,7 @@ def main(argv: list[str] | None = None) -> int:
             if pt is not None:
                 checks.append(
                     (
-                        f"paige-tarjan finds the same blocks ({kind} {n})",
+                        f"hopcroft finds the same blocks ({kind} {n})",
                         pt["blocks"] == ours["blocks"],
                     )
                 )
@@ -394,7 +387,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {kind:>9} {n:>8}: {secs:5.2f} s {note:18} {ours_txt}")
     print("\nbranching minimisation, no target")
     print(f"{'size':>8} {'kind':>9} {'states':>8} {'trans':>8} {'blocks':>7}  "
-          f"{'default (signature)':>22}  {'groote-wijs':>22}")
+          f"{'default (hybrid)':>22}  {'groote-wijs':>22}")
     for n in [s for s in sizes if s <= 100_000]:
         for kind in ("random", "blown-up"):
             r = _run(kind, n, "branching:default", repeat, 3600)

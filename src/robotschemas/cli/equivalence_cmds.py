@@ -33,7 +33,8 @@ EQUIVALENCES = ("strong", "branching", "trace")
 #: the methods of ``equivalence.METHODS``, written out so that ``rs`` starts without numpy
 #: (a test keeps the two the same)
 METHOD_NAMES = ("strong: hopcroft, signature, paige-tarjan, kanellakis-smolka, naive; "
-                "branching: signature, groote-wijs, groote-vaandrager, naive; trace: subset")
+                "branching: hybrid, signature, groote-wijs, groote-vaandrager, naive; "
+                "trace: subset")
 _NAMES = {"strong": "strongly bisimilar", "branching": "branching bisimilar",
           "trace": "trace equivalent"}
 

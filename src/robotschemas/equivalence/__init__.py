@@ -31,6 +31,7 @@ from robotschemas.equivalence.compare import Comparison, compare
 from robotschemas.equivalence.formula import FormulaSyntaxError, parse_formula, satisfied
 from robotschemas.equivalence.groote_wijs import groote_wijs, groote_wijs_with_work
 from robotschemas.equivalence.hopcroft import strong_hopcroft, strong_hopcroft_stats
+from robotschemas.equivalence.hybrid import branching_hybrid
 from robotschemas.equivalence.minimize import (
     METHODS,
     check_method,
@@ -58,6 +59,7 @@ __all__ = [
     "Comparison",
     "FormulaSyntaxError",
     "Witness",
+    "branching_hybrid",
     "branching_signature",
     "canonical",
     "check_method",

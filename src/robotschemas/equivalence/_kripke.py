@@ -57,11 +57,17 @@ class Kripke(NamedTuple):
     initial: IntArray
 
 
-def kripke(lts: LTS, ignore_status: bool) -> Kripke:
-    """The Kripke structure of ``lts`` (see the module docstring)."""
+def kripke(lts: LTS, ignore_status: bool, start: IntArray | None = None) -> Kripke:
+    """The Kripke structure of ``lts`` (see the module docstring).
+
+    ``start`` (canonical block ids per state, finer than the status classes and coarser
+    than branching bisimilarity) replaces the status classes as the states' initial
+    blocks: the refinement then starts from it, and only ``tau``-moves inside one of
+    its blocks are inert candidates.
+    """
     n = lts.num_states
     tau = tau_id(lts)
-    cls = status_classes(lts, ignore_status)
+    cls = status_classes(lts, ignore_status) if start is None else start
     src, lab, dst = lts.src, lts.lab, lts.dst
     direct = lab == tau
     visible = ~direct

@@ -53,7 +53,12 @@ from robotschemas.equivalence._common import (
 from robotschemas.equivalence.signature import same_sets, set_hash, sorted_pairs
 from robotschemas.semantics.lts import LTS
 
-__all__ = ["BranchingSignatures", "branching_signature", "collapse_tau_cycles"]
+__all__ = [
+    "BranchingSignatures",
+    "branching_signature",
+    "collapse_tau_cycles",
+    "refine_rounds",
+]
 
 
 def tau_sccs(n: int, src: IntArray, dst: IntArray) -> IntArray:
@@ -261,11 +266,26 @@ class BranchingSignatures:
 
 
 def _refine(lts: LTS, ignore_status: bool, seed: int) -> IntArray:
+    return refine_rounds(lts, ignore_status, seed)[0]
+
+
+def refine_rounds(
+    lts: LTS, ignore_status: bool, seed: int = 0, rounds: int | None = None
+) -> tuple[IntArray, bool]:
+    """Signature refinement of a ``tau``-cycle-free LTS from its status classes, for at
+    most ``rounds`` rounds (None: to the end).
+
+    Returns the partition reached (canonical) and whether it is stable (then it is
+    branching bisimilarity); every partition on the way lies between the status
+    classes and branching bisimilarity.
+    """
     n = lts.num_states
     blk = status_classes(lts, ignore_status)
     sigs = BranchingSignatures(lts, ignore_status)
     count = int(blk.max()) + 1
-    while True:
+    done = 0
+    while rounds is None or done < rounds:
+        done += 1
         start, length, buf = sigs.signatures(blk, n)
         pos, seg = gather_ranges(start, length)
         h = set_hash(seg, buf[pos], n, seed)
@@ -277,7 +297,8 @@ def _refine(lts: LTS, ignore_status: bool, seed: int) -> IntArray:
         new_count = int(new_blk.max()) + 1
         if new_count == count:
             if same_sets(blk, seg, buf[pos], n):
-                return blk
+                return blk, True
             seed += 0x51ED2701  # pragma: no cover - needs a 64-bit hash collision
             continue  # pragma: no cover
         blk, count = new_blk, new_count
+    return canonical(blk), False

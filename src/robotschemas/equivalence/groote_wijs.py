@@ -87,7 +87,7 @@ from robotschemas.equivalence._kripke import kripke
 from robotschemas.equivalence.branching import collapse_tau_cycles
 from robotschemas.semantics.lts import LTS
 
-__all__ = ["groote_wijs", "groote_wijs_with_work"]
+__all__ = ["groote_wijs", "groote_wijs_with_work", "refine_collapsed"]
 
 
 def groote_wijs(lts: LTS, *, ignore_status: bool = False) -> IntArray:
@@ -120,17 +120,30 @@ def groote_wijs_with_work(lts: LTS, *, ignore_status: bool = False) -> tuple[Int
     check_lts(lts)
     check_bool(ignore_status, "ignore_status")
     small, where = collapse_tau_cycles(lts, ignore_status)
-    k = kripke(small, ignore_status)
+    states, work = refine_collapsed(small, ignore_status)
+    return canonical(states[where]), work
+
+
+def refine_collapsed(
+    small: LTS, ignore_status: bool, start: IntArray | None = None
+) -> tuple[IntArray, int]:
+    """Groote–Wijs on a ``tau``-cycle-collapsed LTS (see
+    :func:`.branching.collapse_tau_cycles`), from the status classes or from ``start``.
+
+    ``start`` (canonical block per state) must lie between the status classes and
+    branching bisimilarity, as every partition that signature refinement reaches on
+    its way does; the result (block per state, not canonical) and the step count are
+    then those of a run that began there.
+    """
+    k = kripke(small, ignore_status, start)
     core = native()
     if core is not None:
         nodes = np.empty(k.n, dtype=np.int64)
         work = core.groote_wijs(np.ascontiguousarray(k.src), np.ascontiguousarray(k.dst),
                                 np.ascontiguousarray(k.candidate), k.initial, nodes)
-        states = nodes[: small.num_states]
-    else:
-        blk, work = _refine(k.n, k.src, k.dst, k.candidate, k.initial)
-        states = np.asarray(blk[: small.num_states], dtype=np.int64)
-    return canonical(states[where]), work
+        return nodes[: small.num_states], work
+    blk, work = _refine(k.n, k.src, k.dst, k.candidate, k.initial)
+    return np.asarray(blk[: small.num_states], dtype=np.int64), work
 
 
 def _csr(keys: IntArray, n: int) -> tuple[list[int], list[int]]:

@@ -10,11 +10,17 @@ equivalence    methods (first: default for big inputs)                     modul
 strong         ``hopcroft``, ``signature``, ``paige-tarjan``,              hopcroft,
                ``kanellakis-smolka``, ``naive``                            signature,
                                                                            partition
-branching      ``signature``, ``groote-wijs``, ``groote-vaandrager``,      branching,
-               ``naive``                                                   groote_wijs,
+branching      ``hybrid``, ``signature``, ``groote-wijs``,                 hybrid,
+               ``groote-vaandrager``, ``naive``                            branching,
+                                                                           groote_wijs,
                                                                            splitting
 trace          ``subset``                                                  traces
 =============  ==========================================================  =========
+
+The strong default is ``paige-tarjan`` when the native core is built (its C
+Paige–Tarjan is as fast as ``hopcroft`` on random LTSs and faster where blocks split
+unevenly) and for inputs below :data:`SMALL`; ``hopcroft`` otherwise.  Every default
+is within O(m log n) (O(m (log n + log |Act|)) for branching).
 
 Examples
 --------
@@ -33,6 +39,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from robotschemas.equivalence._accel import native
 from robotschemas.equivalence._common import (
     IntArray,
     canonical,
@@ -45,6 +52,7 @@ from robotschemas.equivalence._common import (
 from robotschemas.equivalence.branching import branching_signature
 from robotschemas.equivalence.groote_wijs import groote_wijs
 from robotschemas.equivalence.hopcroft import strong_hopcroft
+from robotschemas.equivalence.hybrid import branching_hybrid
 from robotschemas.equivalence.naive import naive_branching, naive_strong
 from robotschemas.equivalence.partition import paige_tarjan
 from robotschemas.equivalence.signature import strong_signature
@@ -67,6 +75,7 @@ METHODS: dict[str, dict[str, Method]] = {
         "naive": naive_strong,
     },
     "branching": {
+        "hybrid": branching_hybrid,
         "signature": branching_signature,
         "groote-wijs": groote_wijs,
         "groote-vaandrager": groote_vaandrager,
@@ -99,7 +108,9 @@ def _pick(lts: LTS, equivalence: str, method: Any) -> Method:
     check_method(equivalence, method)
     table = METHODS[equivalence]
     if method is None:
-        if equivalence == "strong" and lts.num_states + lts.num_transitions < SMALL:
+        if equivalence == "strong" and (
+            native() is not None or lts.num_states + lts.num_transitions < SMALL
+        ):
             return table["paige-tarjan"]
         return next(iter(table.values()))
     return table[method]
