@@ -22,17 +22,19 @@ Examples
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .errors import RSError, RSStaticError
-from .semantics.compile import Compiler
-from .semantics.explore import Exploration, explore
 from .syntax import ast as A
 from .syntax.check import CheckResult, check_program
 from .syntax.parser import parse_program, parse_term
+
+if TYPE_CHECKING:  # the engines are imported when a function here explores
+    from .semantics.explore import Exploration
 
 __all__ = [
     "FrontEnd",
@@ -123,13 +125,26 @@ def resolve_target(program: A.Program, name: str | None, expr: str | None, *,
         raise RSError("give a definition name or a term with -e")
     info = model.schemas.get(name)
     if info is None:
-        known = ", ".join(model.definitions()[:12])
-        raise RSError(f"'{name}' is not defined in this file (definitions: {known})")
+        raise RSError(_undefined(model, name))
     if info.params:
         example = f"{name}[{', '.join('1' for _ in info.params)}]"
         raise RSError(f"'{name}' takes parameters ({', '.join(info.params)}); "
                       f"explore an instance with -e '{example}'")
     return model, A.Instance(name, results=info.result_names if results else ())
+
+
+def _undefined(model: Any, name: str) -> str:
+    """What to say about a NAME on the command line that the file does not define: a
+    "did you mean" among its definitions, like a wrong name in the source gets."""
+    defs = model.definitions()
+    message = f"'{name}' is not defined in this file"
+    close = difflib.get_close_matches(name, list(model.schemas), n=1)
+    if close:
+        message += f"; did you mean '{close[0]}'?"
+    if not defs:
+        return message + " (it has no definitions)"
+    shown = ", ".join(defs[:12]) + (f", ... ({len(defs)} in all)" if len(defs) > 12 else "")
+    return f"{message} (definitions: {shown})"
 
 
 def program_of(program: A.Program | str, file: str = "<input>") -> A.Program:
@@ -139,6 +154,9 @@ def program_of(program: A.Program | str, file: str = "<input>") -> A.Program:
 
 def explore_term(program: A.Program | str, expr: str, **options: Any) -> Exploration:
     """Explore the term ``expr`` in the context of ``program`` (text or parsed)."""
+    from .semantics.compile import Compiler
+    from .semantics.explore import explore
+
     model, term = resolve_target(program_of(program), None, expr)
     compiler = Compiler(model)
     return explore(compiler.term(term), model, compiler=compiler, **options)
@@ -146,6 +164,9 @@ def explore_term(program: A.Program | str, expr: str, **options: Any) -> Explora
 
 def explore_definition(program: A.Program | str, name: str, **options: Any) -> Exploration:
     """Explore definition ``name`` of ``program`` (text or parsed)."""
+    from .semantics.compile import Compiler
+    from .semantics.explore import explore
+
     model, term = resolve_target(program_of(program), name, None)
     compiler = Compiler(model)
     return explore(compiler.term(term), model, compiler=compiler, **options)
