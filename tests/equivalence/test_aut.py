@@ -16,6 +16,8 @@ from robotschemas.equivalence._aut_lines import ISOLATED_LIMIT, read_aut_lines
 from robotschemas.errors import RSError
 from robotschemas.semantics.lts import ABORT, LTS, OK
 
+pytestmark = pytest.mark.usefixtures("backend")
+
 LABELS = ("a?1", "b!0", "c.1", "tau", "tick", "send(1,2)", "a rather long label 12345")
 
 

@@ -109,6 +109,11 @@ def test_bad_calls_are_value_errors() -> None:
         core.sccs(src, src, b"readonly")
     with pytest.raises(ValueError):
         core.paige_tarjan(1, src, src, src, np.zeros(2, dtype=np.int64), np.empty(2, np.int64))
+    table = np.frombuffer(b'"a"', dtype=np.uint8)
+    with pytest.raises(ValueError, match="outside"):
+        core.aut_lines(src, src, src, table, np.array([0, 3], dtype=np.int64))
+    with pytest.raises(ValueError, match="negative"):
+        core.aut_lines(-src, src * 0, src, table, np.array([0, 3], dtype=np.int64))
 
 
 def test_the_switch() -> None:
@@ -116,3 +121,17 @@ def test_the_switch() -> None:
     with _accel.pure_python():
         assert _accel.native() is None
     assert _accel.native() is not None
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_aut_writer(seed: int) -> None:
+    from robotschemas.equivalence._aut_write import CHUNK, aut_chunks
+
+    rng = np.random.default_rng(seed)
+    m = CHUNK + 17 if seed == 0 else 500
+    src = rng.integers(0, 10 ** rng.integers(1, 18, m), dtype=np.int64)
+    dst = rng.integers(0, 10**12, m, dtype=np.int64)
+    labels = ("a", "tau", "i?x", "lab with spaces", "")
+    lab = rng.integers(0, len(labels), m)
+    fast, slow = _both(lambda: b"".join(aut_chunks(3, 10**18, src, lab, dst, labels)))
+    assert fast == slow

@@ -4,8 +4,8 @@ The native core (``robotschemas.equivalence._native``, C sources in ``csrc/``) i
 by ``pip install`` (so by ``make``) when a C compiler and the Python headers are there.
 It holds C ports of the hot loops of this package: Paige–Tarjan (``partition``),
 Groote–Wijs (``groote_wijs``), the strongly connected components of the ``tau``-graph
-(``branching``), reachability (``_common``) and the ``.aut`` line cutter and writer
-(``_aut_fast``, ``_aut_write``).  Every caller keeps its own implementation: it runs
+(``branching``), reachability (``_common``) and the ``.aut`` line writer
+(``_aut_write``).  Every caller keeps its own implementation: it runs
 when the core is missing, when the environment variable ``RS_NATIVE=0`` is set, or
 inside :func:`pure_python` (which the tests use to run the same suite on both and to
 compare them).
@@ -43,9 +43,6 @@ class NativeCore(Protocol):
 
     def groote_wijs(self, src: Any, dst: Any, candidate: Any, initial: Any,
                     out: Any) -> int: ...
-
-    def aut_cut(self, data: Any, first: int, nl: Any, src: Any, lab: Any, dst: Any,
-                lo: Any, hi: Any) -> int: ...
 
     def aut_lines(self, src: Any, lab: Any, dst: Any, table: Any, offsets: Any) -> bytes: ...
 

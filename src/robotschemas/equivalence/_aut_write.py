@@ -22,6 +22,7 @@ from collections.abc import Iterator, Sequence
 import numpy as np
 import numpy.typing as npt
 
+from robotschemas.equivalence._accel import native
 from robotschemas.equivalence._common import IntArray, gather_ranges
 
 __all__ = ["CHUNK", "aut_chunks"]
@@ -56,6 +57,14 @@ def aut_chunks(initial: int, states: int, src: IntArray, lab: IntArray, dst: Int
     table = np.frombuffer(b"".join(quoted) or b" ", dtype=np.uint8)
     lab_len = np.array([len(q) for q in quoted], dtype=np.int64)
     lab_start = np.concatenate([[0], np.cumsum(lab_len)[:-1]]).astype(np.int64)
+    core = native()
+    if core is not None and m:
+        offsets = np.concatenate([lab_start, [int(lab_len.sum())]]).astype(np.int64)
+        for lo in range(0, m, CHUNK):
+            s, a, t = (np.ascontiguousarray(x[lo:lo + CHUNK], dtype=np.int64)
+                       for x in (src, lab, dst))
+            yield core.aut_lines(s, a, t, table, offsets)
+        return
     for lo in range(0, m, CHUNK):
         s, a, t = src[lo:lo + CHUNK], lab[lo:lo + CHUNK], dst[lo:lo + CHUNK]
         ls, lt, ll = _digits(s), _digits(t), lab_len[a]

@@ -5,7 +5,7 @@
  * allocated.  Every argument is checked here (lengths, ranges, sizes below INT32_MAX),
  * so a wrong call raises ValueError instead of touching memory it must not; the work
  * itself runs without the GIL.  The Python modules that call these functions
- * (partition, groote_wijs, branching, _common, _aut_fast, _aut_write) keep their own
+ * (partition, groote_wijs, branching, _common, _aut_write) keep their own
  * implementation as the fallback and the reference.
  */
 #define PY_SSIZE_T_CLEAN
@@ -212,53 +212,6 @@ done:
     return res;
 }
 
-PyDoc_STRVAR(cut_doc, "aut_cut(data, first, nl, src, lab, dst, lo, hi) -> int\n\n"
-             "Cut the regular .aut lines ending at nl (the first starting at first):\n"
-             "the number of distinct labels (label j is data[lo[j]:hi[j]]), or -1 when\n"
-             "a line is not regular.");
-
-static PyObject *py_aut_cut(PyObject *self, PyObject *args) {
-    long long first;
-    PyObject *o[7];
-    arg a[7] = {0};
-    if (!PyArg_ParseTuple(args, "OLOOOOOO", &o[0], &first, &o[1], &o[2], &o[3], &o[4], &o[5],
-                          &o[6]))
-        return NULL;
-    PyObject *res = NULL;
-    if (get(o[0], &a[0], 0, 1, "data") || get(o[1], &a[1], 0, 8, "nl"))
-        goto done;
-    const char *names[] = {"src", "lab", "dst", "lo", "hi"};
-    for (int i = 0; i < 5; i++)
-        if (get(o[2 + i], &a[2 + i], 1, 8, names[i]) || same_len(a[1].len, &a[2 + i], names[i]))
-            goto done;
-    const i64 *nl = a[1].view.buf;
-    i64 prev = first - 1;
-    for (i64 k = 0; k < a[1].len; k++) {
-        if (nl[k] <= prev || nl[k] > a[0].len) {
-            PyErr_SetString(PyExc_ValueError, "nl must increase, within data");
-            goto done;
-        }
-        prev = nl[k];
-    }
-    if (first < 0) {
-        PyErr_SetString(PyExc_ValueError, "first must not be negative");
-        goto done;
-    }
-    i64 rc;
-    Py_BEGIN_ALLOW_THREADS
-    rc = rs_aut_cut(a[0].view.buf, first, nl, a[1].len, a[2].view.buf, a[3].view.buf,
-                    a[4].view.buf, a[5].view.buf, a[6].view.buf);
-    Py_END_ALLOW_THREADS
-    if (rc == -2) {
-        PyErr_NoMemory();
-        goto done;
-    }
-    res = PyLong_FromLongLong(rc);
-done:
-    release(a, 7);
-    return res;
-}
-
 PyDoc_STRVAR(lines_doc, "aut_lines(src, lab, dst, table, offsets) -> bytes\n\n"
              "The lines (S,L,T)\\n of the transitions; label a is table[offsets[a]:\n"
              "offsets[a + 1]] (already quoted).");
@@ -306,7 +259,6 @@ static PyMethodDef methods[] = {
     {"sccs", py_sccs, METH_VARARGS, sccs_doc},
     {"paige_tarjan", py_paige_tarjan, METH_VARARGS, pt_doc},
     {"groote_wijs", py_groote_wijs, METH_VARARGS, gw_doc},
-    {"aut_cut", py_aut_cut, METH_VARARGS, cut_doc},
     {"aut_lines", py_aut_lines, METH_VARARGS, lines_doc},
     {NULL, NULL, 0, NULL},
 };

@@ -44,13 +44,7 @@ int rs_paige_tarjan(i32 n, i32 nlabels, i64 m, const i64 *src, const i64 *lab,
 int rs_groote_wijs(i32 n, i64 m, const i64 *src, const i64 *dst, const uint8_t *cand,
                    const i64 *init, i64 *out, i64 *work);
 
-/* aut.c: the regular lines ending at nl[0..count) (the first starts at first), as
- * _aut_fast._chunk reads them.  Labels are numbered by first use; label j is
- * data[lab_lo[j]..lab_hi[j]).  Returns the number of labels, -1 when a line is not
- * regular (the caller reads the chunk line by line), -2 when memory ran out. */
-i64 rs_aut_cut(const uint8_t *data, i64 first, const i64 *nl, i64 count, i64 *src, i64 *lab,
-               i64 *dst, i64 *lab_lo, i64 *lab_hi);
-
+/* aut.c: */
 /* The bytes of the lines (S,"L",T)\n, label L quoted: table[toff[a]..toff[a+1]). */
 i64 rs_aut_size(i64 count, const i64 *src, const i64 *lab, const i64 *dst, const i64 *toff);
 void rs_aut_format(i64 count, const i64 *src, const i64 *lab, const i64 *dst,
