@@ -1,4 +1,4 @@
-"""Shared pytest configuration: Hypothesis profiles.
+"""Shared pytest configuration: Hypothesis profiles, campaign sizes, the equivalence backends.
 
 ``dev`` (the default, what ``make test`` and CI run) keeps the suite fast and is
 derandomised: every run draws the same examples, so a run that passes here passes on a
@@ -10,8 +10,12 @@ environment variable ``HYPOTHESIS_PROFILE`` (``HYPOTHESIS_PROFILE=explore pytest
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 
+import pytest
 from hypothesis import HealthCheck, settings
+
+from robotschemas.equivalence import _accel
 
 settings.register_profile(
     "dev",
@@ -47,3 +51,23 @@ def campaign_count(small: int) -> int:
     except ValueError:
         scale = 1.0
     return max(1, int(small * scale))
+
+
+#: the implementations of the equivalence package's hot loops that the tests run on
+BACKENDS = ["native", "python"] if _accel.available() else ["python"]
+
+
+@pytest.fixture(params=BACKENDS)
+def backend(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
+    """Run a test on the native core (when built) and on the Python code it mirrors.
+
+    The equivalence tests that exercise the core opt in with ``pytestmark =
+    pytest.mark.usefixtures("backend")``.  The Python run also sets ``RS_NATIVE=0``, so
+    commands started as subprocesses use the fallback too.
+    """
+    if request.param == "native":
+        yield "native"
+        return
+    monkeypatch.setenv("RS_NATIVE", "0")
+    with _accel.pure_python():
+        yield "python"
