@@ -18,6 +18,12 @@ semantics where one tick moves every clock at once.  Between two ticks the kerne
 queue is drained (urgent steps first).  :meth:`Clock.now` never reports a time at or
 past a tick that has not been processed yet.
 
+A distributed run (``robotschemas.distributed``) hooks in at two points: a virtual-time
+clock with a :attr:`Clock.barrier` asks it, when its loop is idle, instead of letting
+time jump (time is global: the coordinator moves it when every node is quiescent), and
+:attr:`Clock.tick_limit` is the last tick a real-time node has been told of (the ticks
+are the coordinator's).
+
 Examples
 --------
 >>> import asyncio
@@ -41,7 +47,7 @@ from typing import Any, Protocol
 
 from ._core import TickEffect
 
-__all__ = ["Clock", "TickEffect", "VirtualEventLoop", "make_loop"]
+__all__ = ["Barrier", "Clock", "TickEffect", "VirtualEventLoop", "make_loop"]
 
 
 class _Host(Protocol):
@@ -54,6 +60,14 @@ class _Host(Protocol):
     def on_idle(self) -> None: ...
 
     def on_until(self) -> None: ...
+
+
+class Barrier(Protocol):
+    """What an idle virtual-time loop of a distributed run asks instead of jumping."""
+
+    def idle(self) -> None:
+        """Wait until this node may go on (it may have moved the clock)."""
+        ...
 
 
 def _noop() -> None:
@@ -106,6 +120,9 @@ class _KernelSelector(selectors.BaseSelector):
             if not events and timeout != 0:
                 if self.in_flight:  # a thread works for a schema: wait for it
                     events = self.real.select(None)
+                elif clock.barrier is not None:  # distributed: time is global
+                    clock.barrier.idle()
+                    events = self.real.select(0)
                 elif timeout is None:
                     clock.host.on_idle()
                 else:
@@ -137,6 +154,10 @@ class _KernelLoop(asyncio.SelectorEventLoop):
 
         fut.add_done_callback(done)
         return fut
+
+    def ready_count(self) -> int:
+        """How many callbacks are ready to run (the loop is not idle while any are)."""
+        return len(getattr(self, "_ready", ()))
 
 
 class VirtualEventLoop(_KernelLoop):
@@ -188,6 +209,8 @@ class Clock:
         self._heap: list[int] = []
         self._effects: dict[int, tuple[asyncio.TimerHandle, list[TickEffect]]] = {}
         self.jumped: Callable[[], None] | None = None  # told when virtual time moves
+        self.barrier: Barrier | None = None  # distributed, virtual time: asked when idle
+        self.tick_limit: int | None = None  # distributed, real time: the last tick told
         selector.clock = self
         if isinstance(loop, VirtualEventLoop):
             loop.clock = self
@@ -241,6 +264,8 @@ class Clock:
         if host is None:
             return
         kt = math.floor(self.raw())
+        if self.tick_limit is not None:
+            kt = min(kt, self.tick_limit)
         if kt <= self.last_tick:
             return
         heap = self._heap
@@ -257,6 +282,20 @@ class Clock:
             self.last_tick = k
             host.run_tick(k, effects)
         self.last_tick = kt
+
+    def next_tick(self) -> int | None:
+        """The earliest tick something waits for (None: none)."""
+        return min(self._effects) if self._effects else None
+
+    def take_tick(self, k: int) -> list[TickEffect]:
+        """Tick ``k`` happens now: what waits for it, taken off the clock (the caller
+        runs the effects; a distributed run settles them across nodes)."""
+        entry = self._effects.pop(k, None)
+        self.last_tick = max(self.last_tick, k)
+        if entry is None:
+            return []
+        entry[0].cancel()
+        return entry[1]
 
     def advance_to(self, t: float) -> None:
         """Virtual time: let time pass to ``t`` (nothing is due before it)."""

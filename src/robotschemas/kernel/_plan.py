@@ -10,13 +10,17 @@ declared ports to the slots its context gives it.
 
 Every basic schema the target can reach must be runnable: an ``automaton`` block or a
 Python implementation.  An abstract one is reported here, before the run.
+
+A distributed run passes a :class:`Placement`, which may wrap the blueprint of an
+instance placed on another node in a remote one (``robotschemas.distributed``); the
+blueprints are built in the same order on every node, so their sites agree.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 from .._limits import deep_recursion
 from ..errors import Diagnostic, RSStaticError
@@ -29,8 +33,8 @@ from . import _automaton, _leaves, _operators, _python, _sharing
 from ._fastexpr import Compiled, compile_expr
 from .api import SchemaImpl
 
-__all__ = ["BP", "ConcBP", "InstBP", "LeafBP", "LoopBP", "Plan", "RefBP", "SeqBP",
-           "compile_plan"]
+__all__ = ["BP", "ConcBP", "InstBP", "LeafBP", "LoopBP", "Placement", "Plan", "RefBP",
+           "SeqBP", "compile_plan"]
 
 
 class BP:
@@ -130,6 +134,14 @@ class RefBP(BP):
         self.result_map, self.text = result_map, text
 
 
+class Placement(Protocol):
+    """Where the instances of a distributed run go (``robotschemas.distributed``)."""
+
+    def wrap(self, n: L.Inst, bp: InstBP) -> BP:
+        """The blueprint that stands for instance ``n`` (built as ``bp``) here."""
+        ...
+
+
 @dataclass
 class Plan:
     """A compiled run target."""
@@ -143,9 +155,10 @@ class Plan:
     warnings: list[str] = field(default_factory=list)
 
 
-def compile_plan(model: Model, term: A.Term, impls: Mapping[str, SchemaImpl]) -> Plan:
+def compile_plan(model: Model, term: A.Term, impls: Mapping[str, SchemaImpl],
+                 placement: Placement | None = None) -> Plan:
     """Lower ``term`` (checked against ``model``) and build its blueprints with the
-    Python ``impls``.
+    Python ``impls`` (and, for a distributed run, ``placement``).
 
     Raises :class:`RSStaticError` listing every basic schema the term can reach that
     has no implementation, and every Python implementation that disagrees with its
@@ -154,7 +167,7 @@ def compile_plan(model: Model, term: A.Term, impls: Mapping[str, SchemaImpl]) ->
     low = L.Lowering(model)
     with deep_recursion():
         lowered = low.lower(term, frozenset(bound_names(term)))
-        c = _Builder(model, impls, low)
+        c = _Builder(model, impls, low, placement)
         for part in low.reachable(lowered):  # report every schema that cannot run, once
             if isinstance(part, L.Inst) and part.kind in ("basic", "automaton"):
                 c.check_impl(part)
@@ -175,8 +188,9 @@ def compile_plan(model: Model, term: A.Term, impls: Mapping[str, SchemaImpl]) ->
 
 class _Builder:
     def __init__(self, model: Model, impls: Mapping[str, SchemaImpl],
-                 low: L.Lowering) -> None:
+                 low: L.Lowering, placement: Placement | None = None) -> None:
         self.model = model
+        self.placement = placement
         self.impls = impls
         self.low = low
         self.bodies: dict[str, BP | None] = {}
@@ -218,6 +232,10 @@ class _Builder:
                       target=n.target)
 
     def _instance(self, n: L.Inst) -> BP:
+        bp = self._instance_bp(n)
+        return bp if self.placement is None else self.placement.wrap(n, bp)
+
+    def _instance_bp(self, n: L.Inst) -> InstBP:
         site = self.site(n.text)
 
         def make(cls: type, kind: str, impl: SchemaImpl | None = None,

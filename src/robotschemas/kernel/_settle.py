@@ -26,6 +26,10 @@ None of that takes a step; all of it is *settled* before the next step, in this 
   own start, and a shared SI is settled as it is created (:meth:`Settling.settle_inside`
   settles only the ends, normalisations and decisions inside one process).
 * Holder counts of the scopes the step touched are committed at the end.
+
+A distributed run settles a tick across nodes deepest first: it sets :attr:`Settling.floor`
+on a node to settle there only what lies at least that deep, and commits the scopes
+itself once every node is done (``robotschemas.distributed``).
 """
 
 from __future__ import annotations
@@ -35,7 +39,7 @@ from typing import TYPE_CHECKING, Any
 from ._core import Proc
 from ._sharing import Entry
 
-__all__ = ["Settling"]
+__all__ = ["Settling", "deepest"]
 
 
 class Settling:
@@ -46,6 +50,9 @@ class Settling:
     deferred: list[Any]
     touched: list[Any]
     max_events: int | None
+    #: distributed runs only: settle only what lies at least this deep, and leave the
+    #: scopes' commit to the caller (None: settle everything)
+    floor: int | None = None
 
     if TYPE_CHECKING:  # provided by the kernel or another of its parts
         def _check_events(self) -> None:
@@ -58,7 +65,10 @@ class Settling:
         pending = self.pending
         dirty = self.dirty
         deferred = self.deferred
+        floor = self.floor
         while pending or dirty or deferred:
+            if floor is not None and deepest(self) < floor:
+                break
             if dirty or deferred:
                 w = _ready(dirty, deferred, pending)
                 if w is not None:
@@ -69,7 +79,7 @@ class Settling:
                 p.parent.child_ended(p)
                 continue
             self._deliver_deepest(pending)
-        if self.touched:
+        if self.touched and floor is None:
             for scope in self.touched:
                 scope.commit()
             self.touched.clear()
@@ -117,6 +127,11 @@ class Settling:
                 entry[1].append(p)
         for parent, children in parents.values():
             parent.children_ended(children)
+
+
+def deepest(k: Settling) -> int:
+    """The depth of the deepest end, normalisation or decision waiting (-1: none)."""
+    return max((p.depth for p in (*k.pending, *k.dirty, *k.deferred)), default=-1)
 
 
 def _ready(dirty: list[Any], deferred: list[Any], pending: list[Proc]) -> Any:

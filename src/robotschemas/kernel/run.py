@@ -22,14 +22,15 @@ from ..errors import RSError, RSSyntaxError
 from ..expressions import Value, evaluate, format_value
 from ..loader import read_source, resolve_target
 from ..syntax import ast as A
+from ..syntax.model import Model
 from ..syntax.parser import parse_expr
 from ..syntax.printer import format_term
 from ._kernel import Kernel
-from ._plan import compile_plan
+from ._plan import Plan, compile_plan
 from ._trace import Trace
 from .api import SchemaSet, load_schemas
 
-__all__ = ["RunResult", "parse_input", "run", "run_file"]
+__all__ = ["RunResult", "parse_input", "run", "run_file", "run_header", "scripted_inputs"]
 
 Schemas = SchemaSet | str | Path | ModuleType | Iterable[object] | None
 
@@ -115,6 +116,54 @@ def parse_input(text: str, constants: Mapping[str, Value] | None = None
     return port, value, t
 
 
+def scripted_inputs(inputs: Sequence[str | tuple[str, Value, float]], plan: Plan,
+                    model: Model, prog: A.Program, name: str | None
+                    ) -> list[tuple[str, Value, float]]:
+    """The scripted environment writes ``inputs`` (``"PORT=VALUE@TIME"`` or tuples),
+    checked against the plan's top-level inputs and their declared domains."""
+    scripted = []
+    for item in inputs:
+        port, value, t = parse_input(item, model.enum_constants) if isinstance(item, str) \
+            else item
+        if port not in plan.ins:
+            have = ", ".join(plan.ins) or "none"
+            kind = "an output" if port in plan.outs else "not a port"
+            raise RSError(f"input {port!r} is {kind} of {name or 'the term'} (top-level "
+                          f"inputs: {have})")
+        declared = model.port_domains.get(port) if port in _declared_domains(prog) else None
+        if declared is not None and value not in declared:
+            shown = ", ".join(format_value(v) for v in declared[:12])
+            raise RSError(f"input {port}={format_value(value)}: the value is not in the "
+                          f"domain of port {port!r} ({shown})")
+        scripted.append((port, value, t))
+    return scripted
+
+
+def run_header(k: Kernel, plan: Plan, *, file: str, name: str | None, term: str,
+               text: str | None, scripted: Sequence[tuple[str, Value, float]]
+               ) -> dict[str, Any]:
+    """The trace header of the run that kernel ``k`` made of ``plan``."""
+    return {
+        "program": file,
+        "definition": name,
+        "term": term,
+        "source_sha256": hashlib.sha256(text.encode()).hexdigest() if text else None,
+        "seed": k.seed,
+        "clock": "realtime" if k.realtime else "virtual",
+        "time_scale": k.time_scale if k.realtime else None,
+        "until": k.until,
+        "inputs": [f"{p}={v!r}@{t:g}" for p, v, t in scripted],
+        "status": k.status,
+        "reason": k.reason,
+        "time": k.end_time,
+        "bindings": dict(k.final_binds),
+        "ins": list(plan.ins),
+        "outs": list(plan.outs),
+        "sites": plan.sites,
+        "waiting": k.waiting,
+    }
+
+
 def run(program: str | A.Program, name: str | None = None, *, term: str | None = None,
         schemas: Schemas = None, seed: int = 0, until: float | None = None,
         realtime: bool = False, time_scale: float = 1.0,
@@ -144,21 +193,7 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     model, target = resolve_target(prog, name, term, results=True)
     sset = _schema_set(schemas)
     plan = compile_plan(model, target, sset.schemas)
-    scripted = []
-    for item in inputs:
-        port, value, t = parse_input(item, model.enum_constants) if isinstance(item, str) \
-            else item
-        if port not in plan.ins:
-            have = ", ".join(plan.ins) or "none"
-            kind = "an output" if port in plan.outs else "not a port"
-            raise RSError(f"input {port!r} is {kind} of {name or 'the term'} (top-level "
-                          f"inputs: {have})")
-        declared = model.port_domains.get(port) if port in _declared_domains(prog) else None
-        if declared is not None and value not in declared:
-            shown = ", ".join(format_value(v) for v in declared[:12])
-            raise RSError(f"input {port}={format_value(value)}: the value is not in the "
-                          f"domain of port {port!r} ({shown})")
-        scripted.append((port, value, t))
+    scripted = scripted_inputs(inputs, plan, model, prog, name)
     k = Kernel(plan, sset, seed=seed, until=until, realtime=realtime, time_scale=time_scale,
                inputs=scripted, ran_mean=ran_mean, max_instant_steps=max_instant_steps,
                max_events=max_events)
@@ -169,25 +204,9 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     finally:
         if observer is not None:
             observer.stop()
-    header: dict[str, Any] = {
-        "program": file or prog.file,
-        "definition": name,
-        "term": term if term is not None else format_term(target),
-        "source_sha256": hashlib.sha256(text.encode()).hexdigest() if text else None,
-        "seed": seed,
-        "clock": "realtime" if realtime else "virtual",
-        "time_scale": time_scale if realtime else None,
-        "until": until,
-        "inputs": [f"{p}={v!r}@{t:g}" for p, v, t in scripted],
-        "status": k.status,
-        "reason": k.reason,
-        "time": k.end_time,
-        "bindings": dict(k.final_binds),
-        "ins": list(plan.ins),
-        "outs": list(plan.outs),
-        "sites": plan.sites,
-        "waiting": k.waiting,
-    }
+    header = run_header(k, plan, file=file or prog.file, name=name,
+                        term=term if term is not None else format_term(target), text=text,
+                        scripted=scripted)
     trace = Trace(header, flat=k.trace)
     return RunResult(
         status=k.status, time=k.end_time, bindings=dict(k.final_binds), trace=trace,

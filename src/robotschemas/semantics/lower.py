@@ -161,7 +161,9 @@ class Inst:
     port, port here)``; ``result_map`` pairs ``(declared result, name here)``;
     ``ins``/``outs`` the ports here; ``tracked``: EXISTS must see it alive;
     ``recursive``: the schema can reach itself (its starts count against the zero-time
-    limit).  A defined schema's body is :meth:`Lowering.body` of ``schema``.
+    limit); ``label``: the instance's label (``... as label``), which placement on the
+    nodes of a distributed run can name.  A defined schema's body is
+    :meth:`Lowering.body` of ``schema``.
     """
 
     schema: str
@@ -180,6 +182,7 @@ class Inst:
     result_names: tuple[str, ...]
     out_domains: tuple[tuple[Value, ...], ...] = ()
     result_domains: tuple[tuple[Value, ...], ...] = ()
+    label: str | None = None
 
 
 Lowered: TypeAlias = Leaf | Seq | Loop | Conc | Ref | Inst
@@ -375,7 +378,7 @@ class Lowering:
                     tuple(pm.get(p, p) for p in info.outs),
                     format_term(A.Instance(t.name, t.args)), t.name in self.tracked,
                     t.name in self._cyclic, info.statement, info.result_names,
-                    out_domains, result_domains)
+                    out_domains, result_domains, t.label)
 
     def _concurrent(self, t: A.Term, needed: frozenset[str], nested: bool) -> Conc:
         comps, conn, expose, hide = concurrent_parts(t)
