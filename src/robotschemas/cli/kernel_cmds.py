@@ -26,6 +26,7 @@ from .common import (
     positive,
     print_diagnostics,
 )
+from .distributed_cmds import add_run_options, is_distributed, run_options
 
 __all__ = ["register"]
 
@@ -67,6 +68,7 @@ def register(sub: Any) -> None:
                    help="with --serve: stop serving S seconds after the run ends")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_importer_options(p)
+    add_run_options(p)
     p.set_defaults(handler=cmd_run)
 
     p = sub.add_parser("conform", help="is a recorded run a behaviour of the semantics",
@@ -108,11 +110,21 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         live = LiveView()
     try:
-        result = run(loaded.program, args.name, term=args.expr, schemas=schemas,
-                     seed=args.seed, until=args.until, realtime=args.realtime,
-                     time_scale=args.time_scale, inputs=args.input,
-                     ran_mean=args.ran_mean, max_events=args.max_events, file=loaded.path,
-                     source=loaded.source, observer=live)
+        if is_distributed(args, loaded.source):
+            from ..distributed import run_distributed
+
+            result = run_distributed(
+                loaded.source, args.name, term=args.expr, schemas=schemas, seed=args.seed,
+                until=args.until, realtime=args.realtime, time_scale=args.time_scale,
+                inputs=args.input, ran_mean=args.ran_mean, max_events=args.max_events,
+                file=loaded.path, options=importer_options(args), observer=live,
+                **run_options(args))
+        else:
+            result = run(loaded.program, args.name, term=args.expr, schemas=schemas,
+                         seed=args.seed, until=args.until, realtime=args.realtime,
+                         time_scale=args.time_scale, inputs=args.input,
+                         ran_mean=args.ran_mean, max_events=args.max_events,
+                         file=loaded.path, source=loaded.source, observer=live)
     except RSStaticError as e:
         if args.serve:
             live.close()

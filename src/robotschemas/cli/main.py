@@ -54,7 +54,7 @@ def _command_modules() -> list[_CommandModule]:
     """The modules that add subcommands, in the order ``rs --help`` lists them."""
     found: list[_CommandModule] = []
     for name in ("syntax_cmds", "semantics_cmds", "equivalence_cmds", "algebra_cmds",
-                 "kernel_cmds", "bt_cmds", "view_cmds"):
+                 "kernel_cmds", "distributed_cmds", "bt_cmds", "view_cmds"):
         try:
             found.append(importlib.import_module(f"{__package__}.{name}"))
         except ModuleNotFoundError as e:

@@ -25,10 +25,10 @@ when its clock passes k, and a worker processes ticks only up to the last it was
 
 from __future__ import annotations
 
+import contextlib
 import queue
 from typing import TYPE_CHECKING, Any
 
-from ..kernel._settle import deepest
 from .placement import COORDINATOR
 from .transport import Message, PeerLost
 
@@ -162,10 +162,8 @@ class TimeKeeping:
         self.settle_across()
 
     def _tick_call(self: NodeKernel, node: str, k: int, settle: bool) -> None:
-        try:
+        with contextlib.suppress(PeerLost):
             self.call(node, "tick", {"k": k, "settle": settle})
-        except PeerLost:
-            pass
 
     def tick_effects(self: NodeKernel, k: int) -> None:
         """Tick ``k`` here: its effects, with no settling (the caller settles)."""
@@ -174,18 +172,23 @@ class TimeKeeping:
             e.on_tick(k)
 
     def settle_across(self: NodeKernel) -> None:
-        """Settle a tick's ends deepest first across nodes, then commit the scopes."""
+        """Settle a tick's ends deepest first across nodes, then commit the scopes.
+
+        Depths are ranked in half levels (``NodeKernel.settle_rank``): the node whose
+        deepest end ranks highest settles what ranks above every other node's (a
+        ``Settling.floor`` of whole levels), so an instance's end reaches its holder
+        before the holder settles that level."""
         while True:
-            depths = {COORDINATOR: deepest(self)}
+            ranks = {COORDINATOR: self.settle_rank()}
             for n in self.live_workers():
                 if n in self.board:
-                    depths[n] = self.board[n][4]
-            top = max(depths, key=lambda n: depths[n])
-            d = depths[top]
-            if d < 0:
+                    ranks[n] = self.board[n][4]
+            top = max(ranks, key=lambda n: ranks[n])
+            best = ranks[top]
+            if best < 0:
                 break
-            others = max((v for n, v in depths.items() if n != top), default=-1)
-            floor = others + 1 if d > others else d
+            others = max((v for n, v in ranks.items() if n != top), default=-1)
+            floor = (others + 1) // 2 if best > others else best // 2
             if top == COORDINATOR:
                 self.floor = floor
                 try:
@@ -200,10 +203,8 @@ class TimeKeeping:
         self.commit_scopes()
         for n in self.live_workers():
             if n in self.board and self.board[n][5]:
-                try:
+                with contextlib.suppress(PeerLost):
                     self.call(n, "commit", {})
-                except PeerLost:
-                    pass
 
     def commit_scopes(self: NodeKernel) -> None:
         for scope in self.touched:

@@ -112,7 +112,7 @@ def wait_for_nodes(session: Any, names: Sequence[str], wait: float,
 
 def send_hellos(session: Any, net: Transport, zids: dict[str, str], hello: dict[str, Any],
                 wait: float, procs: Any = None) -> dict[str, dict[str, Any]]:
-    """Say hello to every node (again every half second until it answers) and wait up
+    """Say hello to every node (again every tenth of a second until it answers) and wait up
     to ``wait`` seconds for the answers; each node's answer by name."""
     data = json.dumps(hello).encode()
     answers: dict[str, dict[str, Any]] = {}
@@ -120,7 +120,7 @@ def send_hellos(session: Any, net: Transport, zids: dict[str, str], hello: dict[
     last = 0.0
     while len(answers) < len(zids):
         now = time.monotonic()
-        if now - last >= 0.5:
+        if now - last >= 0.1:
             for name, zid in zids.items():
                 if name not in answers:
                     session.put(f"{JOIN}/{name}/{zid}", data)

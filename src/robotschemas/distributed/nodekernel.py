@@ -31,7 +31,6 @@ from ..errors import RSError
 from ..kernel._core import Proc, Slot
 from ..kernel._kernel import Kernel
 from ..kernel._plan import Plan
-from ..kernel._settle import deepest
 from ..kernel._trace import event_dict, unflatten
 from ..kernel.api import SchemaSet
 from .barrier import LATER, TimeKeeping, attach_barrier
@@ -229,8 +228,19 @@ class NodeKernel(Holding, TimeKeeping, Kernel):
         busy = bool(self.jobs) or loop.ready_count() > 0 or (
             nxt is not None and nxt <= loop.vtime)
         self.seq += 1
-        return [self.seq, busy, nxt, self.clock.next_tick(), deepest(self),
+        return [self.seq, busy, nxt, self.clock.next_tick(), self.settle_rank(),
                 bool(self.touched)]
+
+    def settle_rank(self) -> int:
+        """How deep the deepest waiting end, normalisation or decision lies, counted in
+        half levels: an instance run here for a holder ranks half a level deeper than
+        its depth, since its end becomes its holder's at that depth (-1: none)."""
+        best = -1
+        for p in (*self.pending, *self.dirty, *self.deferred):
+            r = 2 * p.depth + (1 if type(getattr(p, "parent", None)) is Adopted else 0)
+            if r > best:
+                best = r
+        return best
 
     # -------------------------------------------------------------- events
     def take_events(self) -> list[dict[str, Any]]:

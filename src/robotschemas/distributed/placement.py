@@ -127,8 +127,18 @@ class RemoteBP(BP):
     """An instance placed on another node: what its holder needs to start it there
     (the arguments, ports and results of the instance's own blueprint ``inner``)."""
 
-    __slots__ = ("arg_fns", "cls", "ins", "inner", "node", "port_map", "result_map",
-                 "schema", "site", "text")
+    __slots__ = (
+        "arg_fns",
+        "cls",
+        "inner",
+        "ins",
+        "node",
+        "port_map",
+        "result_map",
+        "schema",
+        "site",
+        "text",
+    )
 
     def __init__(self, cls: type, inner: InstBP, node: str, ins: frozenset[str]) -> None:
         self.cls = cls

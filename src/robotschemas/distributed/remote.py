@@ -236,7 +236,7 @@ class Holding:
 
     def on_kill(self: NodeKernel, msg: list[Any]) -> dict[str, Any]:
         body = msg[3]
-        adopted = self.adopted.pop(body["id"], None)
+        adopted = self.adopted.get(body["id"])
         if adopted is None or adopted.proc is None:
             return {"b": {}, "victims": []}
         p = adopted.proc
@@ -247,9 +247,10 @@ class Holding:
                 binds = dict(p.binds)
             else:
                 binds = p.current_binds()
-                p.kill(body["cause"])
+                p.kill(body["cause"])  # its own end is the holder's to record
         finally:
             self._victims.pop()
+            del self.adopted[body["id"]]
         self.release_mirrors(adopted)
         if (self.pending or self.dirty) and self.floor is None:
             self.settle()
@@ -274,12 +275,12 @@ class Holding:
     def holder_lost(self: NodeKernel, node: str) -> None:
         """The holder of instances run here was lost: they end here, killed."""
         for key, adopted in list(self.adopted.items()):
-            if adopted.holder != node or adopted.proc is None:
+            if adopted.holder != node:
                 continue
-            del self.adopted[key]
             p = adopted.proc
-            if not p.status:
-                p.kill("killed")
-                self.record_end_id(key, ABORT, "error", None)
-                self.errors.append((key, f"its holder, node '{node}', was lost"))
+            if p is not None and not p.status:
+                self.record_error(p, f"its holder, node '{node}', was lost")
+                p.kill("killed")  # its own end is recorded below, here
+            del self.adopted[key]
+            self.record_end_id(key, ABORT, "error", None)
             self.release_mirrors(adopted)

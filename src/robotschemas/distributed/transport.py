@@ -154,11 +154,11 @@ class Transport:
         self._waiting: list[int] = []
         self.sent = 0
         self.closed = False
+        self._kind_put = zenoh.SampleKind.PUT
         self._sub = session.declare_subscriber(inbox_key(run, name), self._on_sample)
         self._live_sub = session.liveliness().declare_subscriber(
             f"rs/{run}/alive/*", self._on_live, history=True)
         self._token = session.liveliness().declare_token(alive_key(run, name))
-        self._kind_put = zenoh.SampleKind.PUT
 
     # --------------------------------------------------------- zenoh threads
     def _on_sample(self, sample: Any) -> None:

@@ -1,0 +1,57 @@
+"""Helpers of the distributed kernel's tests: plans, and runs compared event by event."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from robotschemas.kernel import RunResult
+
+HERE = Path(__file__).resolve().parent
+SCHEMAS = str(HERE / "schemas.py")
+ROOT = HERE.parent.parent
+ALARM_RS = ROOT / "examples" / "robots" / "alarm.rs"
+ALARM_PY = ROOT / "examples" / "robots" / "alarm.py"
+
+RELAY = """\
+port x, y: 0..9
+schema Src[n]()(x)
+schema Sink(y)()
+schema Forever
+Relay = IN[x]<v> :; OUT[y, v]
+Pipe = Src[5] # (Relay, Sink)
+"""
+
+
+def canonical(events: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The events without their ``node`` and with instance ids numbered by first
+    appearance (a distributed run in real time numbers its instances per node)."""
+    names: dict[int, int] = {}
+
+    def n(pid: Any) -> Any:
+        if not isinstance(pid, int) or pid == 0:
+            return pid
+        return names.setdefault(pid, len(names) + 1)
+
+    out = []
+    for e in events:
+        c = {k: v for k, v in e.items() if k != "node"}
+        for key in ("id", "parent", "by"):
+            if key in c:
+                c[key] = n(c[key])
+        if "victims" in c:
+            c["victims"] = [n(v) for v in c["victims"]]
+        out.append(c)
+    return out
+
+
+def outcome(r: RunResult) -> tuple[Any, ...]:
+    return r.status, r.time, r.outputs, r.bindings
+
+
+def nodes_of(r: RunResult) -> dict[str, int]:
+    """How many events each node recorded."""
+    out: dict[str, int] = {}
+    for e in r.trace.events():
+        out[e["node"]] = out.get(e["node"], 0) + 1
+    return out
