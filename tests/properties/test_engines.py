@@ -10,24 +10,28 @@ from the rules in ``docs/semantics.md``).  Every engine runs every row:
   allows after it: the expected one, and no other.
 
 A new engine (the distributed kernel, a behaviour-tree import) joins by adding itself
-to :data:`ENGINES`.  The second half checks that the analyser's reductions (tail
-handover, an instance standing for its body, a network collapsing to its last part,
-the "aborted" mark) change no behaviour: exploring without them gives a strongly
-bisimilar LTS.  The campaign of random plans (``robotschemas.kernel.campaign``) runs
-last, as a ``slow`` test with a small count.
+to :data:`ENGINES`.  The **distributed kernel** runs every row as the definition ``T``
+placed on a worker node (a real process, shared by the rows): the whole plan runs
+there, and the coordinator's top-level ports reach it through leases.  The second
+half checks that the analyser's reductions (tail handover, an instance standing for
+its body, a network collapsing to its last part, the "aborted" mark) change no
+behaviour: exploring without them gives a strongly bisimilar LTS.  The campaign of
+random plans (``robotschemas.kernel.campaign``) runs last, as a ``slow`` test with a
+small count.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 
 from conftest import campaign_count
+from robotschemas.distributed.cluster import LocalCluster
 from robotschemas.equivalence import compare
-from robotschemas.kernel import Trace, conforms, run
+from robotschemas.kernel import RunResult, Trace, conforms, run
 from robotschemas.kernel.campaign import campaign
 from robotschemas.loader import parse_text, resolve_target
 from robotschemas.semantics.compile import Compiler
@@ -118,8 +122,29 @@ CASES = [
 
 # ----------------------------------------------------------------- engines
 def _kernel(case: Case) -> None:
-    r = run(PORTS + case.program, term=case.term, inputs=list(case.inputs),
-            until=case.until)
+    _check_run(case, run(PORTS + case.program, term=case.term, inputs=list(case.inputs),
+                         until=case.until))
+
+
+_CLUSTER: list[LocalCluster] = []
+
+
+def _distributed(case: Case) -> None:
+    if not _CLUSTER:
+        _CLUSTER.append(LocalCluster(["w1"]))
+    src = f"{PORTS}{case.program}T = {case.term}\n"
+    _check_run(case, _CLUSTER[0].run(src, term="T", inputs=list(case.inputs),
+                                      until=case.until, place={"T": "w1"}))
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _stop_the_cluster() -> Iterator[None]:
+    yield
+    while _CLUSTER:
+        _CLUSTER.pop().close()
+
+
+def _check_run(case: Case, r: RunResult) -> None:
     got = tuple((o["port"], o["value"], o["time"]) for o in r.outputs)
     moved = tuple((e["via"], e["value"], e["t"]) for e in r.trace.events()
                   if e["kind"] == "transfer" and e["visible"])
@@ -148,7 +173,8 @@ def _analyser(case: Case) -> None:
         assert ends == {case.status}, (verdict.reached, case.why)
 
 
-ENGINES: dict[str, Callable[[Case], None]] = {"kernel": _kernel, "analyser": _analyser}
+ENGINES: dict[str, Callable[[Case], None]] = {"kernel": _kernel, "analyser": _analyser,
+                                              "distributed": _distributed}
 
 
 @pytest.mark.parametrize("engine", sorted(ENGINES))

@@ -29,11 +29,9 @@ import contextlib
 import queue
 from typing import TYPE_CHECKING, Any
 
+from ..kernel._clock import Clock
 from .placement import COORDINATOR
-from .transport import Message, PeerLost
-
-if TYPE_CHECKING:
-    from .nodekernel import NodeKernel
+from .transport import Message, PeerLost, Transport
 
 __all__ = ["LATER", "CoordinatorBarrier", "TimeKeeping", "WorkerBarrier", "attach_barrier"]
 
@@ -41,7 +39,7 @@ __all__ = ["LATER", "CoordinatorBarrier", "TimeKeeping", "WorkerBarrier", "attac
 LATER: dict[str, Any] = {"later": True}
 
 
-def attach_barrier(k: NodeKernel) -> None:
+def attach_barrier(k: TimeKeeping) -> None:
     """Give node ``k``'s clock what its kind of time needs."""
     if k.sync:
         k.clock.barrier = CoordinatorBarrier(k) if k.coord else WorkerBarrier(k)
@@ -52,7 +50,7 @@ def attach_barrier(k: NodeKernel) -> None:
 class CoordinatorBarrier:
     """The coordinator's idle loop in virtual time (see the module doc)."""
 
-    def __init__(self, k: NodeKernel) -> None:
+    def __init__(self, k: TimeKeeping) -> None:
         self.k = k
 
     def idle(self) -> None:
@@ -82,7 +80,7 @@ class WorkerBarrier:
     """A worker's idle loop in virtual time: answer the token's ``run``, then serve
     calls until the token comes back."""
 
-    def __init__(self, k: NodeKernel) -> None:
+    def __init__(self, k: TimeKeeping) -> None:
         self.k = k
 
     def idle(self) -> None:
@@ -109,13 +107,70 @@ class WorkerBarrier:
 class TimeKeeping:
     """The node kernel's part of the token and the ticks."""
 
-    def own_busy(self: NodeKernel) -> bool:
+    net: Transport
+    clock: Clock
+    loop: Any
+    sync: bool
+    coord: bool
+    finished: bool
+    losses: list[str]
+    coordinator_lost: bool
+    board: dict[str, list[Any]]
+    jobs: Any
+    pending: list[Any]
+    dirty: list[Any]
+    touched: list[Any]
+    floor: int | None
+    steps: int
+    steps_mark: int
+    until: float | None
+    run_call: Message | None
+    finish_call: Message | None
+
+    if TYPE_CHECKING:  # provided by the node kernel or another of its parts
+        def call(self, dest: str, kind: str, body: dict[str, Any]) -> dict[str, Any]:
+            ...
+
+        def answer(self, msg: Message, body: dict[str, Any]) -> None:
+            ...
+
+        def serve(self, msg: Message) -> None:
+            ...
+
+        def live_workers(self) -> list[str]:
+            ...
+
+        def set_time(self, vt: float) -> None:
+            ...
+
+        def settle_rank(self) -> int:
+            ...
+
+        def handle_losses(self) -> None:
+            ...
+
+        def stop_worker(self) -> None:
+            ...
+
+        def settle(self) -> None:
+            ...
+
+        def on_idle(self) -> None:
+            ...
+
+        def on_until(self) -> None:
+            ...
+
+        def _time_moved(self) -> None:
+            ...
+
+    def own_busy(self) -> bool:
         loop: Any = self.loop
         nxt = loop.next_timer()
         return bool(self.jobs) or loop.ready_count() > 0 or (
             nxt is not None and nxt <= loop.vtime)
 
-    def next_busy(self: NodeKernel) -> str | None:
+    def next_busy(self) -> str | None:
         now = self.loop.time()
         for n in self.live_workers():
             entry = self.board.get(n)
@@ -123,21 +178,19 @@ class TimeKeeping:
                 return n
         return None
 
-    def grant(self: NodeKernel, node: str) -> None:
+    def grant(self, node: str) -> None:
         """Give ``node`` the token until it has nothing left to do."""
-        try:
+        with contextlib.suppress(PeerLost):  # noted; handled at the top of the idle loop
             self.call(node, "run", {})
-        except PeerLost:
-            pass  # noted; handled at the top of the idle loop
 
-    def global_next(self: NodeKernel) -> float | None:
+    def global_next(self) -> float | None:
         loop: Any = self.loop
         times = [loop.next_timer()]
         times += [self.board[n][2] for n in self.live_workers() if n in self.board]
         found = [t for t in times if t is not None]
         return min(found) if found else None
 
-    def advance(self: NodeKernel, t: float) -> None:
+    def advance(self, t: float) -> None:
         """Move every clock to ``t``; at a tick, run it on every node that waits for it."""
         self.set_time(t)
         self._time_moved()
@@ -161,17 +214,17 @@ class TimeKeeping:
             self._tick_call(n, k, False)
         self.settle_across()
 
-    def _tick_call(self: NodeKernel, node: str, k: int, settle: bool) -> None:
+    def _tick_call(self, node: str, k: int, settle: bool) -> None:
         with contextlib.suppress(PeerLost):
             self.call(node, "tick", {"k": k, "settle": settle})
 
-    def tick_effects(self: NodeKernel, k: int) -> None:
+    def tick_effects(self, k: int) -> None:
         """Tick ``k`` here: its effects, with no settling (the caller settles)."""
         self.steps_mark = self.steps
         for e in self.clock.take_tick(k):
             e.on_tick(k)
 
-    def settle_across(self: NodeKernel) -> None:
+    def settle_across(self) -> None:
         """Settle a tick's ends deepest first across nodes, then commit the scopes.
 
         Depths are ranked in half levels (``NodeKernel.settle_rank``): the node whose
@@ -206,23 +259,23 @@ class TimeKeeping:
                 with contextlib.suppress(PeerLost):
                     self.call(n, "commit", {})
 
-    def commit_scopes(self: NodeKernel) -> None:
+    def commit_scopes(self) -> None:
         for scope in self.touched:
             scope.commit()
         self.touched.clear()
 
     # --------------------------------------------------------- worker side
-    def on_run(self: NodeKernel, msg: Message) -> dict[str, Any]:
+    def on_run(self, msg: Message) -> dict[str, Any]:
         self.run_call = msg
         return LATER
 
-    def on_tick(self: NodeKernel, msg: Message) -> dict[str, Any]:
+    def on_tick(self, msg: Message) -> dict[str, Any]:
         self.tick_effects(msg[3]["k"])
         if msg[3].get("settle") and (self.pending or self.dirty):
             self.settle()
         return {}
 
-    def on_settle(self: NodeKernel, msg: Message) -> dict[str, Any]:
+    def on_settle(self, msg: Message) -> dict[str, Any]:
         self.floor = msg[3]["floor"]
         try:
             self.settle()
@@ -230,17 +283,17 @@ class TimeKeeping:
             self.floor = None
         return {}
 
-    def on_commit(self: NodeKernel, msg: Message) -> dict[str, Any]:
+    def on_commit(self, msg: Message) -> dict[str, Any]:
         self.commit_scopes()
         return {}
 
-    def on_finish(self: NodeKernel, msg: Message) -> dict[str, Any]:
+    def on_finish(self, msg: Message) -> dict[str, Any]:
         self.finish_call = msg
         self.stop_worker()
         return LATER
 
     # ----------------------------------------------------------- real time
-    def real_tick(self: NodeKernel, k: int) -> None:
+    def real_tick(self, k: int) -> None:
         """The coordinator's clock passed tick ``k``: tell every worker."""
         if self.finished:
             return
@@ -248,7 +301,7 @@ class TimeKeeping:
             self.net.send(n, "rtick", {"k": k})
         self.loop.call_at(self.clock.to_loop(k + 1), self.real_tick, k + 1)
 
-    def on_rtick(self: NodeKernel, msg: Message) -> dict[str, Any]:
+    def on_rtick(self, msg: Message) -> dict[str, Any]:
         self.clock.tick_limit = msg[3]["k"]
         self.clock.process_ticks()
         return {}

@@ -50,7 +50,7 @@ class LocalNodes:
         self._logs: dict[str, IO[bytes]] = {}
         try:
             for name in self.names:
-                log = tempfile.TemporaryFile()
+                log = tempfile.TemporaryFile()  # noqa: SIM115 (closed in stop)
                 self._logs[name] = log
                 self.procs[name] = subprocess.Popen(
                     node_command(name, connect, schemas=schemas, zenoh_config=zenoh_config,

@@ -20,6 +20,7 @@ instances placed on it (``Adopted`` roots), for their holders.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import random
 import time
@@ -89,6 +90,7 @@ class NodeKernel(Holding, TimeKeeping, Kernel):
         self.run_call: Message | None = None  # the token's run, answered at quiescence
         self.finish_call: Message | None = None
         self.remote_events = 0
+        self.epoch_due = self.coord and self.realtime
 
     # ------------------------------------------------------------ running
     async def _main(self) -> None:
@@ -106,7 +108,7 @@ class NodeKernel(Holding, TimeKeeping, Kernel):
     async def _worker_main(self) -> None:
         loop = self.loop
         if self.realtime:
-            self.clock.t0 = loop.time() - (time.time() - self.epoch) * 1.0
+            self.on_epoch(["epoch", 0, COORDINATOR, {"epoch": self.epoch}, []])
             self.clock.tick_limit = 0
             loop.call_later(EVENT_PERIOD, self._send_events)
         else:
@@ -121,6 +123,12 @@ class NodeKernel(Holding, TimeKeeping, Kernel):
         self.clock.host = self
         await self.done
         await self._end_tasks()
+
+    def on_epoch(self, msg: Message) -> dict[str, Any]:
+        """Real time: count time from the coordinator's start."""
+        self.epoch = msg[3]["epoch"]
+        self.clock.t0 = self.loop.time() - (time.time() - self.epoch)
+        return {}
 
     def stop_worker(self) -> None:
         """The run is over for this worker (finished, or its coordinator lost)."""
@@ -168,6 +176,8 @@ class NodeKernel(Holding, TimeKeeping, Kernel):
     def stamp(self, body: dict[str, Any], board: bool = False) -> None:
         """What travels with every message: the shared counters and the clock (virtual
         time) and, in answers, what this node knows of every node's state."""
+        if self.epoch_due:
+            self.announce_epoch()
         if self.sync:
             body["c"] = [self.next_id, self.steps]
             body["vt"] = self.loop.time()
@@ -220,7 +230,17 @@ class NodeKernel(Holding, TimeKeeping, Kernel):
         if self.sync:
             self.call(dest, kind, body)
         else:
+            if self.epoch_due:
+                self.announce_epoch()
             self.net.send(dest, kind, body, 0, self.take_events())
+
+    def announce_epoch(self) -> None:
+        """Real time, the coordinator, before its first message of the run: the
+        wall-clock instant its time 0 is (every node counts time from it)."""
+        self.epoch_due = False
+        self.epoch = time.time() - (self.loop.time() - self.clock.t0)
+        for n in self.live_workers():
+            self.net.send(n, "epoch", {"epoch": self.epoch})
 
     def status_entry(self) -> list[Any]:
         loop: Any = self.loop
@@ -365,10 +385,8 @@ class NodeKernel(Holding, TimeKeeping, Kernel):
     def lease_send(self, node: str, kind: str, body: dict[str, Any]) -> None:
         if node in self.gone:
             return
-        try:
+        with contextlib.suppress(PeerLost):  # handled at the next safe point
             self.notify(node, kind, body)
-        except PeerLost:
-            pass  # handled at the next safe point
 
     def lease_call(self, node: str, kind: str, body: dict[str, Any]) -> dict[str, Any]:
         if node in self.gone:

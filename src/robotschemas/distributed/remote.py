@@ -19,17 +19,16 @@ bindings).  The node it is placed on runs it and records what happens inside.
 
 from __future__ import annotations
 
+import contextlib
 from types import SimpleNamespace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from ..expressions import Value
 from ..kernel._core import ABORT, RUNNING, Binds, Ctx, Proc, Slot, XScope
 from ..kernel._operators import begin_instance, spawn
 from .links import Mirror
+from .placement import NodePlacement
 from .transport import PeerLost
-
-if TYPE_CHECKING:
-    from .nodekernel import NodeKernel
 
 __all__ = ["Adopted", "Holding", "RemoteProc", "WaitStub"]
 
@@ -46,30 +45,29 @@ class RemoteProc(Proc):
         if params is None:
             return
         self.params = params
-        k: NodeKernel = self.cx.k  # type: ignore[assignment]
-        k.create_remote(self, given)
+        _host(self).create_remote(self, given)
 
     def current_binds(self) -> Binds:
-        k: NodeKernel = self.cx.k  # type: ignore[assignment]
-        return k.remote_binds(self)
+        return _host(self).remote_binds(self)
 
     def kill(self, cause: str = "killed") -> None:
         if self.status:
             return
-        k: NodeKernel = self.cx.k  # type: ignore[assignment]
-        k.kill_remote(self, cause)
+        _host(self).kill_remote(self, cause)
 
     def release(self) -> None:
         self.cx.xs.remove(self.bp.schema, self)
-        k: NodeKernel = self.cx.k  # type: ignore[assignment]
-        k.remote.pop(self.id, None)
+        _host(self).remote.pop(self.id, None)
 
     def waits(self, out: list[tuple[Proc, str]]) -> None:
-        k: NodeKernel = self.cx.k  # type: ignore[assignment]
-        k.remote_waits(self, out)
+        _host(self).remote_waits(self, out)
 
     def describe(self) -> str:
         return f"{self.bp.text} (on node {self.bp.node})"
+
+
+def _host(p: Proc) -> Holding:
+    return cast("Holding", p.cx.k)
 
 
 class WaitStub:
@@ -87,7 +85,7 @@ class Adopted:
 
     __slots__ = ("cause", "depth", "holder", "k", "key", "mirrors", "proc", "replying")
 
-    def __init__(self, k: NodeKernel, key: int, holder: str, depth: int) -> None:
+    def __init__(self, k: Holding, key: int, holder: str, depth: int) -> None:
         self.k = k
         self.key = key  # the instance's id (given by the holder)
         self.holder = holder
@@ -112,9 +110,49 @@ class Holding:
 
     remote: dict[int, RemoteProc]
     adopted: dict[int, Adopted]
+    adopting: tuple[Adopted, int] | None
+    placement: NodePlacement
+    base_env: dict[str, Value]
+    zdepth: int
+    floor: int | None
+    pending: list[Proc]
+    dirty: list[Any]
+    _victims: list[list[int]]
+
+    if TYPE_CHECKING:  # provided by the node kernel or another of its parts
+        def call(self, dest: str, kind: str, body: dict[str, Any]) -> dict[str, Any]:
+            ...
+
+        def notify(self, dest: str, kind: str, body: dict[str, Any]) -> None:
+            ...
+
+        def slot_id(self, slot: Slot) -> tuple[str, int]:
+            ...
+
+        def mirror(self, home: str, idx: int, reads: bool, name: str) -> Mirror | Slot:
+            ...
+
+        def release_mirrors(self, adopted: Adopted) -> None:
+            ...
+
+        def record_end(self, proc: Proc, cause: str) -> None:
+            ...
+
+        def record_end_id(self, pid: int, status: int, cause: str, binds: Any) -> None:
+            ...
+
+        def record_error(self, proc: Proc | None, message: str, tb: str | None = None
+                         ) -> None:
+            ...
+
+        def settle(self) -> None:
+            ...
+
+        def settle_inside(self, root: Proc) -> None:
+            ...
 
     # --------------------------------------------------------- holder side
-    def create_remote(self: NodeKernel, proc: RemoteProc, given: dict[str, Slot]) -> None:
+    def create_remote(self, proc: RemoteProc, given: dict[str, Slot]) -> None:
         bp = proc.bp
         ports = {}
         for declared, mine in bp.port_map:
@@ -134,7 +172,7 @@ class Holding:
         if answer.get("s"):
             proc.end(answer["s"], answer.get("b") or {}, answer.get("cause", "self"))
 
-    def kill_remote(self: NodeKernel, proc: RemoteProc, cause: str) -> None:
+    def kill_remote(self, proc: RemoteProc, cause: str) -> None:
         """Kill ``proc`` on its node; its status is set first, so an end of its own that
         crosses the kill is void (the holder decides)."""
         proc.status = ABORT
@@ -151,7 +189,7 @@ class Holding:
         proc.release()
         self.record_end(proc, cause)
 
-    def remote_binds(self: NodeKernel, proc: RemoteProc) -> Binds:
+    def remote_binds(self, proc: RemoteProc) -> Binds:
         if proc.status:
             return dict(proc.binds)
         try:
@@ -159,7 +197,7 @@ class Holding:
         except PeerLost:
             return {}
 
-    def remote_waits(self: NodeKernel, proc: RemoteProc, out: list[tuple[Any, str]]) -> None:
+    def remote_waits(self, proc: RemoteProc, out: list[tuple[Any, str]]) -> None:
         try:
             found = self.call(proc.bp.node, "waits", {"id": proc.id}).get("w") or []
         except PeerLost as e:
@@ -168,7 +206,7 @@ class Holding:
         for pid, name, what in found:
             out.append((WaitStub(pid, name), what))
 
-    def remote_lost(self: NodeKernel, proc: RemoteProc, e: PeerLost) -> None:
+    def remote_lost(self, proc: RemoteProc, e: PeerLost) -> None:
         """``proc``'s node was lost: it ends abort, with an error naming the node."""
         if proc.status:
             return
@@ -176,7 +214,7 @@ class Holding:
                           f"({proc.bp.text}) ends abort")
         proc.end(ABORT, {}, "error")
 
-    def on_ended(self: NodeKernel, msg: list[Any]) -> dict[str, Any]:
+    def on_ended(self, msg: list[Any]) -> dict[str, Any]:
         """A placed instance ended on its node (``hold``: settle later, as part of a
         tick settled across nodes)."""
         body = msg[3]
@@ -188,19 +226,22 @@ class Holding:
         return {}
 
     # ----------------------------------------------------------- node side
-    def on_create(self: NodeKernel, msg: list[Any]) -> dict[str, Any]:
+    def on_create(self, msg: list[Any]) -> dict[str, Any]:
         body = msg[3]
         key = body["id"]
         bp = self.placement.local[body["site"]]
         adopted = Adopted(self, key, msg[2], body["depth"] - 1)
         ports: dict[str, Slot] = {}
         for mine, (home, idx, reads) in body["ports"].items():
-            mirror = self.mirror(home, idx, reads, mine)
-            adopted.mirrors.append(mirror)
-            ports[mine] = mirror.slot
+            found = self.mirror(home, idx, reads, mine)
+            if isinstance(found, Mirror):
+                adopted.mirrors.append(found)
+                found = found.slot
+            ports[mine] = found
         env: dict[str, Value] = dict(self.base_env)
         env.update(body["env"])
-        cx = Ctx(self, body["hidden"], XScope(self), {}, body["owner"])
+        k: Any = self
+        cx = Ctx(k, body["hidden"], XScope(k), {}, body["owner"])
         self.adopting = (adopted, key)
         self.adopted[key] = adopted
         saved, self.zdepth = self.zdepth, body["z"]
@@ -217,24 +258,22 @@ class Holding:
             return self._ended_answer(adopted, adopted.proc)
         return {"s": RUNNING}
 
-    def _ended_answer(self: NodeKernel, adopted: Adopted, p: Proc) -> dict[str, Any]:
+    def _ended_answer(self, adopted: Adopted, p: Proc) -> dict[str, Any]:
         self.adopted.pop(adopted.key, None)
         self.release_mirrors(adopted)
         return {"s": p.status, "b": dict(p.binds), "cause": adopted.cause}
 
-    def adopted_ended(self: NodeKernel, adopted: Adopted, p: Proc) -> None:
+    def adopted_ended(self, adopted: Adopted, p: Proc) -> None:
         """An instance run here for a holder ended by itself: tell the holder."""
         if adopted.replying or adopted.key not in self.adopted:
             return  # the answer to its creation says it
         body = self._ended_answer(adopted, p)
         body["id"] = adopted.key
         body["hold"] = self.floor is not None
-        try:
+        with contextlib.suppress(PeerLost):  # the holder is gone: handled where it is seen
             self.notify(adopted.holder, "ended", body)
-        except PeerLost:
-            pass  # the holder is gone: its loss is handled where it is seen
 
-    def on_kill(self: NodeKernel, msg: list[Any]) -> dict[str, Any]:
+    def on_kill(self, msg: list[Any]) -> dict[str, Any]:
         body = msg[3]
         adopted = self.adopted.get(body["id"])
         if adopted is None or adopted.proc is None:
@@ -256,14 +295,14 @@ class Holding:
             self.settle()
         return {"b": binds, "victims": victims}
 
-    def on_binds(self: NodeKernel, msg: list[Any]) -> dict[str, Any]:
+    def on_binds(self, msg: list[Any]) -> dict[str, Any]:
         adopted = self.adopted.get(msg[3]["id"])
         if adopted is None or adopted.proc is None:
             return {"b": {}}
         p = adopted.proc
         return {"b": dict(p.binds) if p.status else p.current_binds()}
 
-    def on_waits(self: NodeKernel, msg: list[Any]) -> dict[str, Any]:
+    def on_waits(self, msg: list[Any]) -> dict[str, Any]:
         from ..kernel._stuck import collect_waits
 
         adopted = self.adopted.get(msg[3]["id"])
@@ -272,7 +311,7 @@ class Holding:
         found = collect_waits(adopted.proc, {})
         return {"w": [[w["id"], w["name"], w["waits_for"]] for w in found]}
 
-    def holder_lost(self: NodeKernel, node: str) -> None:
+    def holder_lost(self, node: str) -> None:
         """The holder of instances run here was lost: they end here, killed."""
         for key, adopted in list(self.adopted.items()):
             if adopted.holder != node:

@@ -77,6 +77,7 @@ def run_distributed(program: str, name: str | None = None, *, term: str | None =
     placed.update(place or {})
     bindings = [f"{d.args[0]}={d.args[1]}:{d.args[2]}{'.' + d.args[3] if d.args[3] else ''}"
                 for d in lines if d.kind == "ros2"] + list(ros2)
+    _no_ros2(bindings)
     prog = source.program
     model, target = resolve_target(prog, name, term, results=True)
     warnings = check_placement(model, placed)
@@ -115,11 +116,6 @@ def run_distributed(program: str, name: str | None = None, *, term: str | None =
                        realtime=realtime, time_scale=time_scale, inputs=scripted,
                        ran_mean=ran_mean, max_instant_steps=max_instant_steps,
                        max_events=max_events)
-        bridge = None
-        if bindings:
-            from .ros2.bridge import Bridge
-
-            bridge = Bridge(session, k, bindings, domain=ros2_domain)
         if observer is not None:
             observer.start(k)
         try:
@@ -127,8 +123,6 @@ def run_distributed(program: str, name: str | None = None, *, term: str | None =
         finally:
             if observer is not None:
                 observer.stop()
-            if bridge is not None:
-                bridge.close()
         late, stats = _finish(k, nodes)
         header = run_header(k, plan, file=file, name=name, term=term_text, text=program,
                             scripted=scripted)
@@ -152,6 +146,14 @@ def run_distributed(program: str, name: str | None = None, *, term: str | None =
         if workers is not None:
             workers.stop()
         session.close()
+
+
+def _no_ros2(bindings: list[str]) -> None:
+    """Ports bound to ROS 2 topics are not built yet: a clear error, before any node
+    is started."""
+    if bindings:
+        raise RSError("binding ports to ROS 2 topics (--ros2, '//! ros2') is not available "
+                      "in this version; see docs/distributed.md")
 
 
 def _join(session: Any, net: Transport, nodes: list[str], workers: LocalNodes | None,
