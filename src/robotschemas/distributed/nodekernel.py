@@ -332,15 +332,10 @@ class NodeKernel(Holding, TimeKeeping, Kernel):
             self.next_id += self.stride - 1
         super().record_create(proc, name, label, site, args)
 
-    def record_end(self, proc: Proc, cause: str) -> None:
-        adopted = self.adopted.get(proc.id)
+    def record_end_id(self, pid: int, status: int, cause: str, binds: Any) -> None:
+        adopted = self.adopted.get(pid)
         if adopted is not None:
             adopted.cause = cause  # the holder records its end
-            return
-        super().record_end(proc, cause)
-
-    def record_end_id(self, pid: int, status: int, cause: str, binds: Any) -> None:
-        if pid in self.adopted:
             return
         super().record_end_id(pid, status, cause, binds)
 

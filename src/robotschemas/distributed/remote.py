@@ -135,9 +135,6 @@ class Holding:
         def release_mirrors(self, adopted: Adopted) -> None:
             ...
 
-        def record_end(self, proc: Proc, cause: str) -> None:
-            ...
-
         def record_end_id(self, pid: int, status: int, cause: str, binds: Any) -> None:
             ...
 
@@ -187,7 +184,7 @@ class Holding:
             self._victims[-1].extend(victims)
         proc.binds = binds
         proc.release()
-        self.record_end(proc, cause)
+        self.record_end_id(proc.id, proc.status, cause, proc.binds or None)
 
     def remote_binds(self, proc: RemoteProc) -> Binds:
         if proc.status:
