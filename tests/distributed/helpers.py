@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -12,6 +13,17 @@ SCHEMAS = str(HERE / "schemas.py")
 ROOT = HERE.parent.parent
 ALARM_RS = ROOT / "examples" / "robots" / "alarm.rs"
 ALARM_PY = ROOT / "examples" / "robots" / "alarm.py"
+#: the alarm's schemas with a bell that notes its rings in the trace
+ALARM_SCHEMAS = str(HERE / "alarm_schemas.py")
+
+SPAWN = """\
+port x: 0..9
+port out: 0..99
+schema Src[n]()(x)
+schema Work[v]()(out)
+Fan = IN[x]<v> :: Work[v]
+Top = Src[3] # Fan
+"""
 
 RELAY = """\
 port x, y: 0..9
@@ -43,6 +55,15 @@ def canonical(events: list[dict[str, Any]]) -> list[dict[str, Any]]:
             c["victims"] = [n(v) for v in c["victims"]]
         out.append(c)
     return out
+
+
+def by_instant(events: list[dict[str, Any]]) -> dict[float, list[str]]:
+    """The canonical events of each instant, in a fixed order (the order of the events
+    of one instant may differ between a distributed run and one process)."""
+    out: dict[float, list[str]] = {}
+    for e in canonical(events):
+        out.setdefault(e["t"], []).append(json.dumps(e, sort_keys=True))
+    return {t: sorted(v) for t, v in out.items()}
 
 
 def outcome(r: RunResult) -> tuple[Any, ...]:

@@ -2,10 +2,22 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from robotschemas.distributed.cluster import LocalCluster
 from robotschemas.kernel import conforms, run
 
-from .helpers import RELAY, SCHEMAS, canonical, nodes_of, outcome
+from .helpers import (
+    ALARM_RS,
+    ALARM_SCHEMAS,
+    RELAY,
+    SCHEMAS,
+    SPAWN,
+    by_instant,
+    canonical,
+    nodes_of,
+    outcome,
+)
 
 
 def test_a_relay_split_over_two_nodes_passes_its_values(cluster: LocalCluster) -> None:
@@ -36,3 +48,46 @@ def test_a_start_that_ends_at_once_is_seen_at_once(cluster: LocalCluster) -> Non
     two = cluster.run(src, "T", place={"Q": "w2"})
     assert two.status == "abort"  # both sides ended in one step: ok iff both are ok
     assert canonical(two.trace.events()) == canonical(run(src, "T").trace.events())
+
+
+def test_the_alarm_clock_with_its_bell_on_another_node(cluster: LocalCluster) -> None:
+    src = ALARM_RS.read_text(encoding="utf-8")
+    opts: dict[str, Any] = {"inputs": ["press=1@30"]}
+    one = run(src, "Alarm", schemas=ALARM_SCHEMAS, **opts)
+    two = cluster.run(src, "Alarm", place={"Ring": "w2"}, schema_paths=[ALARM_SCHEMAS],
+                      **opts)
+    assert outcome(two) == outcome(one)
+    rings = [(e["t"], e["node"]) for e in two.trace.of_kind("note")]
+    assert rings == [(5.0, "w2"), (12.0, "w2"), (19.0, "w2"), (26.0, "w2")]
+    assert canonical(two.trace.events()) == canonical(one.trace.events())
+    assert conforms(src, "Alarm", two.trace).conforms
+
+
+def test_a_plan_over_three_nodes_conforms(cluster: LocalCluster) -> None:
+    place = {"Src": "w1", "Relay": "w2", "Sink": "w3"}
+    three = cluster.run(RELAY, "Pipe", place=place)
+    one = run(RELAY, "Pipe", schemas=SCHEMAS)
+    assert outcome(three) == outcome(one)
+    assert nodes_of(three).keys() == {"main", "w1", "w2", "w3"}
+    assert by_instant(three.trace.events()) == by_instant(one.trace.events())
+    assert conforms(RELAY, "Pipe", three.trace).conforms
+    assert [n["name"] for n in three.trace.header["nodes"]] == ["main", "w1", "w2", "w3"]
+
+
+def test_copies_of_a_spawn_run_on_a_remote_node(cluster: LocalCluster) -> None:
+    one = run(SPAWN, "Top", schemas=SCHEMAS, until=10)
+    two = cluster.run(SPAWN, "Top", place={"Work": "w3"}, until=10)
+    assert outcome(two) == outcome(one)
+    assert [o["value"] for o in two.outputs] == [0, 10]
+    writes = [e for e in two.trace.of_kind("write") if e["port"] == "out"]
+    assert [e["node"] for e in writes] == ["w3", "w3"]  # each copy writes on w3
+    assert by_instant(two.trace.events()) == by_instant(one.trace.events())
+    assert conforms(SPAWN, "Top", two.trace).conforms
+
+
+def test_the_same_seed_gives_the_same_distributed_run(cluster: LocalCluster) -> None:
+    src = "schema Work[v]()(out)\nport out: 0..99\nT = RAN ; Work[2] ; RAN\n"
+    a = cluster.run(src, "T", place={"Work": "w1"}, seed=7)
+    b = cluster.run(src, "T", place={"Work": "w1"}, seed=7)
+    assert a.trace.events() == b.trace.events()
+    assert outcome(a) == outcome(run(src, "T", schemas=SCHEMAS, seed=7))

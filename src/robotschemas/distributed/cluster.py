@@ -23,8 +23,8 @@ __all__ = ["LocalCluster"]
 
 
 class LocalCluster:
-    """Local worker nodes ``names`` with the schema files ``schemas`` (a context
-    manager)."""
+    """Local worker nodes ``names``; ``schemas`` are the schema files of a run that
+    names none (a context manager)."""
 
     def __init__(self, names: Sequence[str], *, schemas: Sequence[str] = (),
                  wait: float = 60.0) -> None:
@@ -34,8 +34,8 @@ class LocalCluster:
         self.session = open_session(zenoh_config(listen=[self.endpoint]), "the cluster")
         self.nodes: LocalNodes | None = None
         try:
-            self.nodes = LocalNodes(self.names, self.endpoint, schemas=self.schemas,
-                                    wait=wait, serve=True)
+            # the workers load each run's schema files (the coordinator names them)
+            self.nodes = LocalNodes(self.names, self.endpoint, wait=wait, serve=True)
             self.zids = wait_for_nodes(self.session, self.names, wait, self.nodes)
         except BaseException:
             self.close()
