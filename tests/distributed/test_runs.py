@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 from robotschemas.distributed.cluster import LocalCluster
 from robotschemas.kernel import conforms, run
+from robotschemas.viz.timeline import draw_timeline, timeline_rows
 
 from .helpers import (
     ALARM_RS,
@@ -63,7 +65,7 @@ def test_the_alarm_clock_with_its_bell_on_another_node(cluster: LocalCluster) ->
     assert conforms(src, "Alarm", two.trace).conforms
 
 
-def test_a_plan_over_three_nodes_conforms(cluster: LocalCluster) -> None:
+def test_a_plan_over_three_nodes_conforms(cluster: LocalCluster, tmp_path: Path) -> None:
     place = {"Src": "w1", "Relay": "w2", "Sink": "w3"}
     three = cluster.run(RELAY, "Pipe", place=place)
     one = run(RELAY, "Pipe", schemas=SCHEMAS)
@@ -72,6 +74,10 @@ def test_a_plan_over_three_nodes_conforms(cluster: LocalCluster) -> None:
     assert by_instant(three.trace.events()) == by_instant(one.trace.events())
     assert conforms(RELAY, "Pipe", three.trace).conforms
     assert [n["name"] for n in three.trace.header["nodes"]] == ["main", "w1", "w2", "w3"]
+    lanes = [(r.node, r.label) for r in timeline_rows(three.trace)]
+    assert lanes == [("main", "Pipe"), ("w1", "Src[5]"), ("w2", "Relay"),
+                     ("w2", "IN[x]<v>"), ("w2", "OUT[y, v]"), ("w3", "Sink")]
+    draw_timeline(three.trace, tmp_path / "three.svg")
 
 
 def test_copies_of_a_spawn_run_on_a_remote_node(cluster: LocalCluster) -> None:

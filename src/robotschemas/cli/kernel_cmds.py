@@ -208,6 +208,9 @@ def _live_server(args: argparse.Namespace, loaded: Any) -> Any:
 def _print_run(args: argparse.Namespace, r: Any, wrote: list[str]) -> None:
     what = args.name or "the term"
     clock = f"real time, {args.time_scale:g} s per unit" if args.realtime else "virtual time"
+    nodes = r.trace.header.get("nodes")
+    if nodes:
+        clock += f", {len(nodes)} nodes"
     out = [f"{what}: {r.status} at t={r.time:g} (seed {r.seed}, {clock}, {r.events} events)"]
     if r.reason and r.reason != "until":
         out.append(f"  stopped: {r.reason}")

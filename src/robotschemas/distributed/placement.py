@@ -166,6 +166,8 @@ class NodePlacement:
         self.local: dict[int, InstBP] = {}
         #: every node an instance of the plan is placed on
         self.nodes: set[str] = set()
+        #: the node of every placed site (what runs inside it stays there unless placed)
+        self.sites: dict[int, str] = {}
 
     def node_of(self, n: L.Inst) -> str | None:
         if n.label is not None and n.label in self.place:
@@ -177,6 +179,7 @@ class NodePlacement:
         if node is None:
             return bp
         self.nodes.add(node)
+        self.sites[bp.site] = node
         if node == self.here:
             self.local[bp.site] = bp
             return bp

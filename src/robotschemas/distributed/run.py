@@ -126,8 +126,10 @@ def run_distributed(program: str, name: str | None = None, *, term: str | None =
         late, stats = _finish(k, nodes)
         header = run_header(k, plan, file=file, name=name, term=term_text, text=program,
                             scripted=scripted)
-        header["nodes"] = [{"name": COORDINATOR, "pid": os.getpid()},
-                           *({"name": n, "pid": pids.get(n)} for n in nodes)]
+        header["nodes"] = [
+            {"name": n, "pid": os.getpid() if n == COORDINATOR else pids.get(n),
+             "sites": sorted(s for s, at in placement.sites.items() if at == n)}
+            for n in [COORDINATOR, *nodes]]
         header["placement"] = describe_placement(placed)
         events = assemble(k.trace, k.splices, late, COORDINATOR, by_time=realtime)
         errors = [{"id": e["id"], "message": e["message"], "node": e["node"]}

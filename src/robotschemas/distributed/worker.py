@@ -106,6 +106,8 @@ def _join_and_run(session: Any, name: str, hello: dict[str, Any], schemas: Seque
             err.write(f"rs: error: node {name}: {e}\n")
             return 2
         net.send(COORDINATOR, "joined", {"ok": True, "pid": os.getpid()})
+        err.write(f"node {name}: joined run {hello['run']} of {hello['file']}\n")
+        err.flush()
         problem = ""
         try:
             k.run()

@@ -5,7 +5,9 @@ activation is a bar from its creation to its end, coloured by how it ended (ok, 
 killed, error, or still running when the run stopped).  Activations that overlap in time
 (the copies of ``::``) get lanes of their own.  Reads are drawn as down triangles and
 writes as up triangles on the bar; the environment's writes of inputs and reads of
-outputs have a lane of their own at the bottom, with their values.  Drawn with
+outputs have a lane of their own at the bottom, with their values.  The rows of a
+distributed run (``docs/distributed.md``) are grouped in one lane per node, headed by
+the node's name.  Drawn with
 matplotlib's Agg canvas (no display, no global pyplot state); the file's extension
 picks the format (``.svg``, ``.png``, ``.pdf``).
 
@@ -58,6 +60,7 @@ class Row:
     bars: list[Bar] = field(default_factory=list)
     lanes: int = 1
     parent: int | None = None  # the row of the enclosing instance
+    node: str | None = None  # the node it runs on (a distributed run's trace)
 
 
 def _show(v: Any) -> str:
@@ -145,7 +148,25 @@ def timeline_rows(trace: Any) -> list[Row]:
     for row in children.get(None, []):
         visit(row)
     ordered += [r for r in rows.values() if r.site not in seen]
-    return ordered
+    return _by_node(ordered, rows, header.get("nodes"))
+
+
+def _by_node(ordered: list[Row], rows: dict[int, Row], nodes: Any) -> list[Row]:
+    """A distributed run's rows grouped by node (the header's ``nodes``, each with the
+    sites placed on it): a row runs on the node of its nearest placed enclosing site,
+    or of its own, else on the coordinator (the first node)."""
+    if not nodes:
+        return ordered
+    names = [str(n["name"]) for n in nodes]
+    placed = {int(s): str(n["name"]) for n in nodes for s in n.get("sites", [])}
+    for row in ordered:
+        at, seen = row, set()
+        while at.site not in placed and at.parent in rows and at.parent not in seen:
+            seen.add(at.site)
+            at = rows[at.parent]
+        row.node = placed.get(at.site, names[0])
+    rank = {n: i for i, n in enumerate(names)}
+    return sorted(ordered, key=lambda r: rank.get(r.node or "", len(rank)))
 
 
 def place_labels(items: list[tuple[float, str]], units_per_char: float, levels: int = 2,
@@ -212,7 +233,9 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
     end_time = float(header.get("time", 0.0) or 0.0)
     span = max([end_time, *(b.end for r in rows for b in r.bars), 1.0])
     lane_h = 0.8
+    heads = _node_heads(rows)
     heights = [r.lanes * lane_h + 0.4 for r in rows] + ([1.2] if env else [])
+    heights += [0.7] * len(heads)
     total = sum(heights) or 1.0
     curves = dict(port_signals(trace))
     curves.update(signals or {})
@@ -243,7 +266,13 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
     reads_y: list[float] = []
     writes_x: list[float] = []
     writes_y: list[float] = []
-    for row, h in zip(rows, heights, strict=False):
+    for i, (row, h) in enumerate(zip(rows, heights, strict=False)):
+        if i in heads:  # a distributed run: the node's lane begins
+            if y > 0:
+                ax.axhline(y, color="#546e7a", linewidth=0.8)
+            ticks.append(y + 0.35)
+            labels.append(f"node {heads[i]}")
+            y += 0.7
         row_top = y
         for bar in row.bars:
             by = row_top + 0.2 + bar.lane * lane_h
@@ -317,7 +346,7 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
     name = header.get("definition") or header.get("term") or "run"
     status = header.get("status", "?")
     heading = title or (f"{name}: {status} at t={end_time:g} (seed {header.get('seed', 0)}, "
-                        f"{header.get('clock', 'virtual')} time)")
+                        f"{header.get('clock', 'virtual')} time{_nodes_note(header)})")
     if hidden:
         heading += f"; {hidden} more rows not shown"
     if dropped:
@@ -337,6 +366,22 @@ def draw_timeline(trace: Any, path: str | Path, *, title: str | None = None,
         fig.savefig(str(path))
     except (OSError, ValueError) as e:
         raise RSError(f"cannot write {path}: {e}") from None
+
+
+def _nodes_note(header: Any) -> str:
+    nodes = header.get("nodes")
+    return f", {len(nodes)} nodes" if nodes else ""
+
+
+def _node_heads(rows: list[Row]) -> dict[int, str]:
+    """Where each node's lane begins (row index -> node), for rows grouped by node."""
+    heads: dict[int, str] = {}
+    last = None
+    for i, row in enumerate(rows):
+        if row.node is not None and row.node != last:
+            heads[i] = row.node
+            last = row.node
+    return heads
 
 
 def _clip(text: str, n: int = 34) -> str:
