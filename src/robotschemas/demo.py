@@ -3,7 +3,8 @@
 1. the paper transcribed (``examples/paper.rs``) is checked and summarised;
 2. the examples made closed (``examples/closed.rs``) are explored and analysed, and one
    LTS is drawn;
-3. the plans of ``examples/robots`` run on the kernel in virtual time;
+3. the plans of ``examples/robots`` run on the kernel in virtual time, and the alarm
+   clock runs once over three OS processes (the distributed kernel over Zenoh);
 4. the paper's algebraic laws are checked against the semantics (the quick tier, with
    the settings of ``rs laws --tier quick``), and one claimed equation is shown to fail
    with a replayed witness, explained in words;
@@ -213,6 +214,10 @@ def kernel(console: Console, out: str) -> None:
                       os.path.join(out, "robots", f"{name}.svg"))
     print_table(console, table)
     console.print(f"{len(rows)} plans ran in {time.perf_counter() - began:.1f} s of wall time")
+    from .distributed.demo import show
+
+    console.print("[bold]One plan over three processes (docs/distributed.md)")
+    show(console, _examples_dir(), out)
 
 
 def behaviour_trees(console: Console, examples: str, out: str) -> None:

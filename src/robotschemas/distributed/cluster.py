@@ -24,13 +24,14 @@ __all__ = ["LocalCluster"]
 
 class LocalCluster:
     """Local worker nodes ``names``; ``schemas`` are the schema files of a run that
-    names none (a context manager)."""
+    names none; ``endpoint`` is where this process listens (default: a free loopback
+    port).  A context manager."""
 
     def __init__(self, names: Sequence[str], *, schemas: Sequence[str] = (),
-                 wait: float = 60.0) -> None:
+                 wait: float = 60.0, endpoint: str | None = None) -> None:
         self.names = list(names)
         self.schemas = list(schemas)
-        self.endpoint = free_endpoint()
+        self.endpoint = endpoint or free_endpoint()
         self.session = open_session(zenoh_config(listen=[self.endpoint]), "the cluster")
         self.nodes: LocalNodes | None = None
         try:

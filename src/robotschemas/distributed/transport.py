@@ -155,6 +155,7 @@ class Transport:
         self.sent = 0
         self.closed = False
         self._kind_put = zenoh.SampleKind.PUT
+        self._block = zenoh.CongestionControl.BLOCK
         self._sub = session.declare_subscriber(inbox_key(run, name), self._on_sample)
         self._live_sub = session.liveliness().declare_subscriber(
             f"rs/{run}/alive/*", self._on_live, history=True)
@@ -203,7 +204,9 @@ class Transport:
             return
         pub = self._pubs.get(dest)
         if pub is None:
-            pub = self._pubs[dest] = self.session.declare_publisher(inbox_key(self.run, dest))
+            # BLOCK: a message of the protocol is never dropped when a queue is full
+            pub = self._pubs[dest] = self.session.declare_publisher(
+                inbox_key(self.run, dest), congestion_control=self._block)
         self.sent += 1
         pub.put(encode([kind, cid, self.name, body, events or []]))
 
