@@ -117,15 +117,24 @@ def raw(cluster: Any, puts: int, gets: int) -> tuple[float, float]:
     return out["puts"], out["rtt"]
 
 
-class _Watch:
-    """An observer that keeps the coordinator's kernel (its clock maps trace times to
-    ``time.monotonic``)."""
+class _Killer:
+    """An observer that, once the run is under way, SIGKILLs process ``pid`` after
+    ``delay`` seconds, and keeps the coordinator's kernel (its clock maps trace times
+    to ``time.monotonic``)."""
 
-    def __init__(self) -> None:
+    def __init__(self, pid: int, delay: float) -> None:
+        self.pid, self.delay = pid, delay
         self.k: Any = None
+        self.killed: list[float] = []
 
     def start(self, k: Any) -> None:
         self.k = k
+        threading.Thread(target=self._kill, daemon=True).start()
+
+    def _kill(self) -> None:
+        time.sleep(self.delay)
+        self.killed.append(time.monotonic())
+        os.kill(self.pid, signal.SIGKILL)
 
     def stop(self) -> None:
         pass
@@ -136,22 +145,12 @@ def _one_loss() -> float:
     from robotschemas.distributed.cluster import LocalCluster
 
     with LocalCluster(["v"], schemas=[SCHEMAS]) as c:
-        pid = c.pids()["v"]
-        killed: list[float] = []
-
-        def kill() -> None:
-            time.sleep(0.5)
-            killed.append(time.monotonic())
-            os.kill(pid, signal.SIGKILL)
-
-        threading.Thread(target=kill, daemon=True).start()
-        watch = _Watch()
-        r = c.run(LOSS, "T", place={"Forever": "v"}, realtime=True, observer=watch)
+        killer = _Killer(c.pids()["v"], 0.3)
+        r = c.run(LOSS, "T", place={"Forever": "v"}, realtime=True, observer=killer)
         [err] = r.errors
         assert "was lost" in err["message"], err
-        k = watch.k
         at = next(e["t"] for e in r.trace.events() if e["kind"] == "error")
-        return float(k.clock.to_loop(at) - killed[0])
+        return float(killer.k.clock.to_loop(at) - killer.killed[0])
 
 
 def loss(kills: int) -> list[float]:

@@ -97,3 +97,44 @@ def test_the_same_seed_gives_the_same_distributed_run(cluster: LocalCluster) -> 
     b = cluster.run(src, "T", place={"Work": "w1"}, seed=7)
     assert a.trace.events() == b.trace.events()
     assert outcome(a) == outcome(run(src, "T", schemas=SCHEMAS, seed=7))
+
+
+SHARED = """\
+port a, b, c: 0..9
+R1 = IN[a]<v> : OUT[b, v]
+R2 = IN[a]<v> : OUT[c, v]
+T = (R1, R2)
+Outer = Inner ; DELAY[1]
+Inner = IN[a]<v> : OUT[b, v]
+N = Outer
+"""
+
+
+def test_a_port_read_on_two_nodes(cluster: LocalCluster) -> None:
+    # both read the top-level input a: the slot is lent to one node at a time
+    inputs = ["a=1@0", "a=2@1"]
+    one = run(SHARED, "T", inputs=inputs)
+    two = cluster.run(SHARED, "T", place={"R1": "w1", "R2": "w2"}, inputs=inputs)
+    assert outcome(two) == outcome(one)
+    assert {e["node"] for e in two.trace.of_kind("read")} == {"w1", "w2"}
+    assert conforms(SHARED, "T", two.trace).conforms
+
+
+def test_placement_nests(cluster: LocalCluster) -> None:
+    # Outer runs on w1 and holds Inner, which runs on w2
+    inputs = ["a=1@0", "a=2@1"]
+    one = run(SHARED, "N", inputs=inputs)
+    two = cluster.run(SHARED, "N", place={"Outer": "w1", "Inner": "w2"}, inputs=inputs)
+    assert outcome(two) == outcome(one)
+    made = {e["name"]: e["node"] for e in two.trace.of_kind("create")}
+    assert made["Outer"] == "main" and made["Inner"] == "w1"  # recorded by the holder
+    assert made["IN"] == "w2" and made["DELAY"] == "w1"  # run where they are placed
+    assert by_instant(two.trace.events()) == by_instant(one.trace.events())
+
+
+def test_a_virtual_time_run_repeats_exactly(cluster: LocalCluster) -> None:
+    # a worker never runs its loop without the token, whatever the messages' timing
+    one = canonical(run(RELAY, "Pipe", schemas=SCHEMAS).trace.events())
+    for _ in range(8):
+        r = cluster.run(RELAY, "Pipe", place={"Relay": "w1"})
+        assert canonical(r.trace.events()) == one

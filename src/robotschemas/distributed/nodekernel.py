@@ -143,13 +143,22 @@ class NodeKernel(Holding, TimeKeeping, Kernel):
 
     # ------------------------------------------------------------ messages
     def _on_pipe(self) -> None:
-        """The loop's reader of the inbox (messages that come while the loop runs)."""
+        """The loop's reader of the inbox (messages that come while the loop runs).
+
+        In virtual time a worker that does not hold the token (no ``run`` call to
+        answer) must not run its loop: what the messages made ready waits for the
+        token, so the worker goes on serving messages in its barrier's idle loop until
+        the token comes (else its steps would race with the token holder's)."""
         self.net.drain_pipe()
         inbox = self.net.inbox
         while not inbox.empty():
             msg = inbox.get_nowait()
             self.net.note_liveliness(msg)
             self.serve(msg)
+        barrier = self.clock.barrier
+        if (self.sync and not self.coord and self.run_call is None and not self.finished
+                and barrier is not None):
+            barrier.idle()
 
     def serve(self, msg: Message) -> None:
         kind = msg[0]
