@@ -5,10 +5,10 @@ Two OS processes: this one (the coordinator, node ``main``) and one worker node
 (``w``, started by :class:`~robotschemas.distributed.cluster.LocalCluster`).
 
 * **relay**: ``Pipe = Sink[n] ## (Src[n], Relay)`` with ``Relay = IN[x]<v> :; OUT[y,
-  v]`` on ``w`` and the rest on ``main``, in virtual time: every value crosses to the
-  node and back.  Values/s is ``(n2 - n1) / (t2 - t1)`` over two runs of ``n1`` and
-  ``n2`` values (so the run's fixed costs, joining and finishing, cancel out); the
-  *handoff latency* is the time per value, one trip ``main -> w -> main``.
+  v]`` on ``w`` and the rest on ``main``, in virtual time (then in real time): every
+  value crosses to the node and back.  Values/s is ``(n2 - n1) / (t2 - t1)`` over two
+  runs of ``n1`` and ``n2`` values (so the run's fixed costs, joining and finishing,
+  cancel out); the *handoff latency* is the time per value, one trip ``main -> w -> main``.
 * **raw Zenoh**, between the same processes (a schema ``Echo`` placed on ``w`` opens a
   session in the worker's process): a stream of ``--puts`` puts counted there (one-way
   messages/s), and ``--gets`` sequential get/reply round trips (median).
@@ -56,14 +56,16 @@ T = DELAY[60] # Forever
 """
 
 
-def relay(cluster: Any, n1: int, n2: int, repeat: int) -> tuple[float, float]:
+def relay(cluster: Any, n1: int, n2: int, repeat: int, realtime: bool = False
+          ) -> tuple[float, float]:
     """Values/s through the cross-node relay, and the time per value (s)."""
     rates = []
     for _ in range(repeat):
         times = []
         for n in (n1, n2):
             t = time.perf_counter()
-            r = cluster.run(RELAY, term=f"Pipe[{n}]", place={"Relay": "w"})
+            r = cluster.run(RELAY, term=f"Pipe[{n}]", place={"Relay": "w"},
+                            realtime=realtime)
             times.append(time.perf_counter() - t)
             moved = sum(1 for e in r.trace.of_kind("transfer") if e["via"] == "y")
             assert r.status == "ok" and moved == n, (r.status, moved)
@@ -181,9 +183,12 @@ def main(argv: list[str]) -> int:
         os.environ["RS_BENCH_ENDPOINT"] = endpoint
         with LocalCluster(["w"], schemas=[SCHEMAS], endpoint=endpoint) as c:
             rate, per_value = relay(c, a.values // 10, a.values, a.repeat)
+            real_rate, real_per = relay(c, a.values // 10, a.values, a.repeat, True)
             puts, rtt = raw(c, a.puts, a.gets)
     print(f"relay over two processes: {rate:,.0f} values/s, {per_value * 1e3:.3f} ms per "
           f"value (main -> w -> main)")
+    print(f"the same in real time: {real_rate:,.0f} values/s, {real_per * 1e3:.3f} ms per "
+          "value")
     print(f"raw Zenoh, same processes: {puts:,.0f} puts/s, round trip {rtt * 1e3:.3f} ms "
           "(median)")
     print(f"ratio values/s / raw puts/s: {rate / puts:.3f} (target >= 0.333)")

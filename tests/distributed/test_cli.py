@@ -7,6 +7,8 @@ import json
 import time
 from pathlib import Path
 
+import pytest
+
 from robotschemas.distributed.transport import free_endpoint
 
 from .helpers import ALARM_RS, ALARM_SCHEMAS, RELAY, SCHEMAS
@@ -82,3 +84,43 @@ def test_a_node_with_other_schemas_is_refused(tmp_path: Path) -> None:
         node.communicate(timeout=30)
     assert coord.returncode == 2
     assert "node far was refused" in err, err
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--place", "Nope=w"], "rs: error: --place Nope=w: 'Nope' is neither a schema nor "
+     "an instance label of the program (it has: T)"),
+    (["--place", "Nope"], "rs: error: bad placement 'Nope': expected NAME=NODE"),
+    (["--place", "T=bad name"], "rs: error: bad node name 'bad name'"),
+    (["--ros2", "a=/a:std_msgs/msg/Int32"], "rs: error: binding ports to ROS 2 topics "
+     "(--ros2, '//! ros2') is not available in this version"),
+])
+def test_bad_distributed_options_are_one_line_errors(tmp_path: Path, args: list[str],
+                                                     message: str) -> None:
+    prog = tmp_path / "p.rs"
+    prog.write_text("port a\nT = IN[a]<v>\n", encoding="utf-8")
+    with started("run", str(prog), "T", *args) as p:
+        _, err = p.communicate(timeout=60)
+    assert p.returncode == 2
+    assert err.startswith(message) and err.count("\n") == 1, err
+
+
+def test_a_bad_deployment_line_is_a_source_error(tmp_path: Path) -> None:
+    prog = tmp_path / "p.rs"
+    prog.write_text("port a\n//! bogus\nT = IN[a]<v>\n", encoding="utf-8")
+    with started("run", str(prog), "T") as p:
+        _, err = p.communicate(timeout=60)
+    assert p.returncode == 2
+    assert err.splitlines() == [
+        f"{prog}:2:5: error: a deployment line is '//! place NAME = NODE' or '//! ros2 "
+        "PORT = /topic : pkg/msg/Type [field]'", "    //! bogus", "        ^~~~~"]
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["main", "--connect", "tcp/127.0.0.1:9"], "rs: error: 'main' is the coordinator's"),
+    (["w"], "rs: error: give --connect ENDPOINT"),
+])
+def test_bad_node_options_are_one_line_errors(args: list[str], message: str) -> None:
+    with started("node", *args) as p:
+        _, err = p.communicate(timeout=60)
+    assert p.returncode == 2
+    assert err.startswith(message) and err.count("\n") == 1, err
