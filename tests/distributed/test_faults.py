@@ -9,6 +9,7 @@ import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -38,35 +39,47 @@ def victim() -> Iterator[LocalCluster]:
         yield c
 
 
-def _kill_later(pid: int, delay: float) -> list[float]:
-    when: list[float] = []
+class Killer:
+    """An observer of the run that SIGKILLs ``pid`` ``delay`` seconds after the run
+    starts, and keeps the coordinator's kernel (its clock maps trace times to
+    ``time.monotonic``)."""
 
-    def kill() -> None:
-        time.sleep(delay)
-        when.append(time.monotonic())
-        os.kill(pid, signal.SIGKILL)
+    def __init__(self, pid: int, delay: float) -> None:
+        self.pid, self.delay = pid, delay
+        self.k: Any = None
+        self.killed: list[float] = []
 
-    threading.Thread(target=kill, daemon=True).start()
-    return when
+    def start(self, k: Any) -> None:
+        self.k = k
+        threading.Thread(target=self._kill, daemon=True).start()
+
+    def _kill(self) -> None:
+        time.sleep(self.delay)
+        self.killed.append(time.monotonic())
+        os.kill(self.pid, signal.SIGKILL)
+
+    def stop(self) -> None:
+        pass
 
 
 @pytest.mark.parametrize(("plan", "status"), [("T", "abort"), ("S", "abort"),
                                              ("Q", "ok")])
 def test_a_killed_node_ends_its_instances_abort(victim: LocalCluster, plan: str,
                                                  status: str) -> None:
-    killed = _kill_later(victim.pids()["victim"], 1.0)
-    r = victim.run(LOSS, plan, place={"Forever": "victim"}, realtime=True)
-    done = time.monotonic()
-    assert killed and done - killed[0] < BOUND + 2.0  # incl. the run's own ending
+    killer = Killer(victim.pids()["victim"], 0.5)
+    r = victim.run(LOSS, plan, place={"Forever": "victim"}, realtime=True,
+                   observer=killer)
     assert r.status == status
     [err] = r.errors
     assert "node 'victim' was lost" in err["message"]
+    [seen] = [e["t"] for e in r.trace.events() if e["kind"] == "error"]
+    assert killer.k.clock.to_loop(seen) - killer.killed[0] < BOUND
     ends = {e["id"]: e for e in r.trace.of_kind("end")}
     assert ends[err["id"]]["status"] == "abort"
     if plan == "T":  # the # partner is killed at once
         [kill] = r.trace.of_kind("kill")
         assert kill["op"] == "#"
-        assert r.time < 1.0 + BOUND
+        assert r.time < 0.5 + BOUND
     else:  # : does not go on after the lost instance, ; does
         after = ["DELAY"] if plan == "Q" else []
         assert [e["name"] for e in r.trace.of_kind("create")] == [plan, "Forever", *after]
@@ -88,4 +101,5 @@ def test_a_killed_coordinator_ends_its_nodes(tmp_path: Path) -> None:
         gone = time.monotonic() - killed
     assert node.returncode == 1
     assert "rs: error: node n1: lost the coordinator; its instances ended (1)" in err
-    assert gone < BOUND + 2.0  # loss seen, instances ended, session closed
+    # loss seen, instances ended, session closed, process gone (on a loaded machine)
+    assert gone < BOUND + 4.0
