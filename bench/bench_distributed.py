@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import signal
 import statistics
 import tempfile
 import threading
@@ -119,40 +118,17 @@ def raw(cluster: Any, puts: int, gets: int) -> tuple[float, float]:
     return out["puts"], out["rtt"]
 
 
-class _Killer:
-    """An observer that, once the run is under way, SIGKILLs process ``pid`` after
-    ``delay`` seconds, and keeps the coordinator's kernel (its clock maps trace times
-    to ``time.monotonic``)."""
-
-    def __init__(self, pid: int, delay: float) -> None:
-        self.pid, self.delay = pid, delay
-        self.k: Any = None
-        self.killed: list[float] = []
-
-    def start(self, k: Any) -> None:
-        self.k = k
-        threading.Thread(target=self._kill, daemon=True).start()
-
-    def _kill(self) -> None:
-        time.sleep(self.delay)
-        self.killed.append(time.monotonic())
-        os.kill(self.pid, signal.SIGKILL)
-
-    def stop(self) -> None:
-        pass
-
-
 def _one_loss() -> float:
     """Kill a fresh worker mid-run; seconds from the kill to its instance's abort."""
-    from robotschemas.distributed.cluster import LocalCluster
+    from robotschemas.distributed.cluster import KillAfter, LocalCluster
 
     with LocalCluster(["v"], schemas=[SCHEMAS]) as c:
-        killer = _Killer(c.pids()["v"], 0.3)
+        killer = KillAfter(c.pids()["v"], 0.3)
         r = c.run(LOSS, "T", place={"Forever": "v"}, realtime=True, observer=killer)
         [err] = r.errors
         assert "was lost" in err["message"], err
         at = next(e["t"] for e in r.trace.events() if e["kind"] == "error")
-        return float(killer.k.clock.to_loop(at) - killer.killed[0])
+        return killer.seen_after(at)
 
 
 def loss(kills: int) -> list[float]:

@@ -3,17 +3,13 @@ bound) and a coordinator killed mid-run (its nodes end their instances and exit)
 
 from __future__ import annotations
 
-import os
-import signal
-import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 import pytest
 
-from robotschemas.distributed.cluster import LocalCluster
+from robotschemas.distributed.cluster import KillAfter, LocalCluster
 from robotschemas.distributed.transport import free_endpoint
 from robotschemas.kernel import conforms
 
@@ -39,41 +35,18 @@ def victim() -> Iterator[LocalCluster]:
         yield c
 
 
-class Killer:
-    """An observer of the run that SIGKILLs ``pid`` ``delay`` seconds after the run
-    starts, and keeps the coordinator's kernel (its clock maps trace times to
-    ``time.monotonic``)."""
-
-    def __init__(self, pid: int, delay: float) -> None:
-        self.pid, self.delay = pid, delay
-        self.k: Any = None
-        self.killed: list[float] = []
-
-    def start(self, k: Any) -> None:
-        self.k = k
-        threading.Thread(target=self._kill, daemon=True).start()
-
-    def _kill(self) -> None:
-        time.sleep(self.delay)
-        self.killed.append(time.monotonic())
-        os.kill(self.pid, signal.SIGKILL)
-
-    def stop(self) -> None:
-        pass
-
-
 @pytest.mark.parametrize(("plan", "status"), [("T", "abort"), ("S", "abort"),
                                              ("Q", "ok")])
 def test_a_killed_node_ends_its_instances_abort(victim: LocalCluster, plan: str,
                                                  status: str) -> None:
-    killer = Killer(victim.pids()["victim"], 0.5)
+    killer = KillAfter(victim.pids()["victim"], 0.5)
     r = victim.run(LOSS, plan, place={"Forever": "victim"}, realtime=True,
                    observer=killer)
     assert r.status == status
     [err] = r.errors
     assert "node 'victim' was lost" in err["message"]
     [seen] = [e["t"] for e in r.trace.events() if e["kind"] == "error"]
-    assert killer.k.clock.to_loop(seen) - killer.killed[0] < BOUND
+    assert killer.seen_after(seen) < BOUND
     ends = {e["id"]: e for e in r.trace.of_kind("end")}
     assert ends[err["id"]]["status"] == "abort"
     if plan == "T":  # the # partner is killed at once

@@ -10,6 +10,10 @@ connects there.  Closing says bye to the workers and stops their processes.
 from __future__ import annotations
 
 import json
+import os
+import signal
+import threading
+import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -19,7 +23,7 @@ from .launch import LocalNodes
 from .run import run_distributed
 from .transport import free_endpoint, open_session, zenoh_config
 
-__all__ = ["LocalCluster"]
+__all__ = ["KillAfter", "LocalCluster"]
 
 
 class LocalCluster:
@@ -63,3 +67,31 @@ class LocalCluster:
             self.nodes.stop()
             self.nodes = None
         self.session.close()
+
+
+class KillAfter:
+    """An observer of a run (``run_distributed(..., observer=...)``) that SIGKILLs
+    process ``pid`` ``delay`` seconds after the run starts: a node lost mid-run.  It
+    keeps the coordinator's kernel, whose clock maps the trace's times to
+    ``time.monotonic`` (``k.clock.to_loop(t)``), and the instant of the kill."""
+
+    def __init__(self, pid: int, delay: float) -> None:
+        self.pid, self.delay = pid, delay
+        self.k: Any = None
+        self.killed: list[float] = []
+
+    def start(self, k: Any) -> None:
+        self.k = k
+        threading.Thread(target=self._kill, daemon=True).start()
+
+    def _kill(self) -> None:
+        time.sleep(self.delay)
+        self.killed.append(time.monotonic())
+        os.kill(self.pid, signal.SIGKILL)
+
+    def stop(self) -> None:
+        pass
+
+    def seen_after(self, t: float) -> float:
+        """Seconds from the kill to the trace time ``t`` of the run (real time)."""
+        return float(self.k.clock.to_loop(t) - self.killed[0])
