@@ -138,3 +138,14 @@ def test_a_virtual_time_run_repeats_exactly(cluster: LocalCluster) -> None:
     for _ in range(8):
         r = cluster.run(RELAY, "Pipe", place={"Relay": "w1"})
         assert canonical(r.trace.events()) == one
+
+
+def test_the_alarm_clock_in_real_time_follows_the_coordinators_ticks(
+        cluster: LocalCluster) -> None:
+    src = ALARM_RS.read_text(encoding="utf-8")
+    r = cluster.run(src, "Alarm", place={"Ring": "w2"}, schema_paths=[ALARM_SCHEMAS],
+                    inputs=["press=1@30"], realtime=True, time_scale=0.02)
+    assert r.status == "ok" and 30 <= r.time < 32
+    rings = [(e["t"], e["node"]) for e in r.trace.of_kind("note")]
+    assert rings == [(5.0, "w2"), (12.0, "w2"), (19.0, "w2"), (26.0, "w2")]
+    assert conforms(src, "Alarm", r.trace).conforms
