@@ -144,8 +144,11 @@ def test_the_alarm_clock_in_real_time_follows_the_coordinators_ticks(
         cluster: LocalCluster) -> None:
     src = ALARM_RS.read_text(encoding="utf-8")
     r = cluster.run(src, "Alarm", place={"Ring": "w2"}, schema_paths=[ALARM_SCHEMAS],
-                    inputs=["press=1@30"], realtime=True, time_scale=0.02)
-    assert r.status == "ok" and 30 <= r.time < 32
+                    inputs=["press=1@30"], realtime=True, time_scale=0.1)
+    assert r.status == "ok" and 30 <= r.time < 31
+    # each ring on w2 at its tick, as its node's clock reads it (messages take time)
     rings = [(e["t"], e["node"]) for e in r.trace.of_kind("note")]
-    assert rings == [(5.0, "w2"), (12.0, "w2"), (19.0, "w2"), (26.0, "w2")]
+    assert [node for _, node in rings] == ["w2"] * 4
+    assert all(k - 0.01 <= t < k + 1 for k, (t, _) in zip((5, 12, 19, 26), rings,
+                                                          strict=True)), rings
     assert conforms(src, "Alarm", r.trace).conforms
