@@ -152,3 +152,13 @@ def test_the_alarm_clock_in_real_time_follows_the_coordinators_ticks(
     assert all(k - 0.01 <= t < k + 1 for k, (t, _) in zip((5, 12, 19, 26), rings,
                                                           strict=True)), rings
     assert conforms(src, "Alarm", r.trace).conforms
+
+
+def test_a_deployment_line_places_and_the_command_line_overrides_it(
+        cluster: LocalCluster) -> None:
+    src = "//! place Relay = w1\n" + RELAY
+    by_line = cluster.run(src, "Pipe")
+    assert {e["node"] for e in by_line.trace.of_kind("read") if e["port"] == "x"} == {"w1"}
+    moved = cluster.run(src, "Pipe", place={"Relay": "w3"})
+    assert {e["node"] for e in moved.trace.of_kind("read") if e["port"] == "x"} == {"w3"}
+    assert outcome(by_line) == outcome(moved) == outcome(run(RELAY, "Pipe", schemas=SCHEMAS))
