@@ -49,6 +49,7 @@ COMMANDS: tuple[tuple[str, tuple[str, ...], str, str], ...] = (
     ("lts", (), "semantics_cmds", "build a plan's labelled transition system"),
     ("analyze", ("analyse",), "semantics_cmds",
      "can a plan succeed, abort, get stuck; must it terminate"),
+    ("verify", (), "verify_cmds", "prove temporal properties of a plan (LTL, mu-calculus)"),
     ("equal", (), "equivalence_cmds",
      "are two processes equal (bisimilar, trace equivalent)?"),
     ("minimize", ("minimise",), "equivalence_cmds",
