@@ -30,6 +30,7 @@ from .common import (
     report_target_errors,
     whole,
 )
+from .distributed_cmds import add_run_options, is_distributed, run_options
 from .files import Outputs
 
 __all__ = ["TRACE_OFF", "register"]
@@ -87,6 +88,7 @@ def register(sub: Any) -> None:
                    "time; on stderr with --json)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_importer_options(p)
+    add_run_options(p)
     p.set_defaults(handler=cmd_run)
 
     p = sub.add_parser("conform", help="is a recorded run a behaviour of the semantics",
@@ -159,12 +161,28 @@ def cmd_run(args: argparse.Namespace) -> int:
         with contextlib.ExitStack() as stack:
             stream = stack.enter_context(outputs.target("--trace")) \
                 if "--trace" in outputs else None
-            result = run(loaded.program, args.name, term=args.expr, schemas=schemas,
-                         seed=args.seed, until=until, realtime=args.realtime,
-                         time_scale=args.time_scale, inputs=inputs,
-                         ran_mean=args.ran_mean, max_events=args.max_events,
-                         file=loaded.path, source=loaded.source, observer=observer,
-                         trace=not trace_off, trace_to=stream)
+            if is_distributed(args, loaded.source):
+                from ..distributed import run_distributed
+
+                if trace_off:
+                    raise CommandError("rs: error: --trace off is for a run in one process "
+                                       "(a distributed run keeps its whole trace)", 2)
+                result = run_distributed(
+                    loaded.source, args.name, term=args.expr, schemas=schemas,
+                    seed=args.seed, until=until, realtime=args.realtime,
+                    time_scale=args.time_scale, inputs=inputs, ran_mean=args.ran_mean,
+                    max_events=args.max_events, file=loaded.path,
+                    options=importer_options(args), observer=observer,
+                    **run_options(args))
+                if stream is not None:  # not streamed: written whole, as one object
+                    result.trace.save(stream)
+            else:
+                result = run(loaded.program, args.name, term=args.expr, schemas=schemas,
+                             seed=args.seed, until=until, realtime=args.realtime,
+                             time_scale=args.time_scale, inputs=inputs,
+                             ran_mean=args.ran_mean, max_events=args.max_events,
+                             file=loaded.path, source=loaded.source, observer=observer,
+                             trace=not trace_off, trace_to=stream)
     except RSStaticError as e:
         if args.serve:
             live.close()
@@ -306,6 +324,9 @@ def _print_run(args: argparse.Namespace, r: Any, wrote: list[str]) -> None:
 
     what = args.name or "the term"
     clock = f"real time, {args.time_scale:g} s per unit" if args.realtime else "virtual time"
+    nodes = r.trace.header.get("nodes")
+    if nodes:
+        clock += f", {len(nodes)} nodes"
     out = [f"{what}: {r.status} at t={r.time:g} (seed {r.seed}, {clock}, {r.events} events)"]
     if r.reason and r.reason != "until":
         out.append(f"  {'why' if r.cause is not None else 'stopped'}: {r.reason}")

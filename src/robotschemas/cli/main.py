@@ -58,6 +58,7 @@ COMMANDS: tuple[tuple[str, tuple[str, ...], str, str], ...] = (
     ("simplify", (), "algebra_cmds", "rewrite a definition to normal form, with a proof"),
     ("run", (), "kernel_cmds", "run a plan in the kernel (virtual time by default)"),
     ("conform", (), "kernel_cmds", "is a recorded run a behaviour of the semantics"),
+    ("node", (), "distributed_cmds", "be a worker node of distributed runs (over Zenoh)"),
     ("bt", (), "bt_cmds", "behaviour trees: import BehaviorTree.CPP XML as RS"),
     ("view", (), "view_cmds", "see a run, a counterexample or an LTS in a browser"),
 )

@@ -23,16 +23,18 @@ from ..errors import RSError, RSSyntaxError
 from ..expressions import Value, evaluate, format_value
 from ..loader import read_source, resolve_target
 from ..syntax import ast as A
+from ..syntax.model import Model
 from ..syntax.parser import parse_expr
 from ..syntax.printer import format_term
 from ._kernel import Kernel
-from ._plan import compile_plan
+from ._plan import Plan, compile_plan
 from ._stream import RESULT_FIELDS, streaming
 from ._trace import RECORDED_OUTPUTS, Trace
 from ._why import who_text
 from .api import SchemaSet, load_schemas
 
-__all__ = ["RunResult", "parse_input", "replay_inputs", "run", "run_file"]
+__all__ = ["RunResult", "parse_input", "replay_inputs", "run", "run_file", "run_header",
+           "scripted_inputs"]
 
 Schemas = SchemaSet | str | Path | ModuleType | Iterable[object] | None
 
@@ -142,6 +144,58 @@ def parse_input(text: str, constants: Mapping[str, Value] | None = None
     return port, value, t
 
 
+def scripted_inputs(inputs: Sequence[str | tuple[str, Value, float]], plan: Plan,
+                    model: Model, prog: A.Program, name: str | None
+                    ) -> list[tuple[str, Value, float]]:
+    """The scripted environment writes ``inputs`` (``"PORT=VALUE@TIME"`` or tuples),
+    checked against the plan's top-level inputs and their declared domains."""
+    scripted = []
+    for item in inputs:
+        port, value, t = parse_input(item, model.enum_constants) if isinstance(item, str) \
+            else item
+        _check_number(f"the time of input {port!r}", t)
+        if isinstance(value, float) and not math.isfinite(value):
+            raise RSError(f"input {port}={value}: the value must be a finite number")
+        if port not in plan.ins:
+            have = ", ".join(plan.ins) or "none"
+            kind = "an output" if port in plan.outs else "not a port"
+            raise RSError(f"input {port!r} is {kind} of {name or 'the term'} (top-level "
+                          f"inputs: {have})")
+        declared = model.port_domains.get(port) if port in _declared_domains(prog) else None
+        if declared is not None and value not in declared:
+            shown = ", ".join(format_value(v) for v in declared[:12])
+            raise RSError(f"input {port}={format_value(value)}: the value is not in the "
+                          f"domain of port {port!r} ({shown})")
+        scripted.append((port, value, t))
+    return scripted
+
+
+def run_header(k: Kernel, plan: Plan, *, file: str, name: str | None, term: str,
+               text: str | None, scripted: Sequence[tuple[str, Value, float]]
+               ) -> dict[str, Any]:
+    """The trace header of the run that kernel ``k`` made of ``plan``."""
+    return {
+        "program": file,
+        "definition": name,
+        "term": term,
+        "source_sha256": hashlib.sha256(text.encode()).hexdigest() if text else None,
+        "seed": k.seed,
+        "clock": "realtime" if k.realtime else "virtual",
+        "time_scale": k.time_scale if k.realtime else None,
+        "until": k.until,
+        "inputs": [f"{p}={v!r}@{t:g}" for p, v, t in scripted],
+        "status": k.status,
+        "reason": k.reason,
+        "cause": k.cause,
+        "time": k.end_time,
+        "bindings": dict(k.final_binds),
+        "ins": list(plan.ins),
+        "outs": list(plan.outs),
+        "sites": plan.sites,
+        "waiting": k.waiting,
+    }
+
+
 def replay_inputs(trace: Trace) -> list[tuple[str, Value, float]]:
     """The environment's writes recorded in ``trace`` (its ``input`` events, each at its
     time), as the scripted ``inputs`` of :func:`run`: ``rs run --replay F.json``.
@@ -200,43 +254,16 @@ def run(program: str | A.Program, name: str | None = None, *, term: str | None =
     model, target = resolve_target(prog, name, term, results=True)
     sset = _schema_set(schemas)
     plan = compile_plan(model, target, sset.schemas)
-    scripted = []
-    for item in inputs:
-        port, value, t = parse_input(item, model.enum_constants) if isinstance(item, str) \
-            else item
-        _check_number(f"the time of input {port!r}", t)
-        if isinstance(value, float) and not math.isfinite(value):
-            raise RSError(f"input {port}={value}: the value must be a finite number")
-        if port not in plan.ins:
-            have = ", ".join(plan.ins) or "none"
-            kind = "an output" if port in plan.outs else "not a port"
-            raise RSError(f"input {port!r} is {kind} of {name or 'the term'} (top-level "
-                          f"inputs: {have})")
-        declared = model.port_domains.get(port) if port in _declared_domains(prog) else None
-        if declared is not None and value not in declared:
-            shown = ", ".join(format_value(v) for v in declared[:12])
-            raise RSError(f"input {port}={format_value(value)}: the value is not in the "
-                          f"domain of port {port!r} ({shown})")
-        scripted.append((port, value, t))
+    scripted = scripted_inputs(inputs, plan, model, prog, name)
     if trace_to is not None and not trace:
         raise RSError("a trace streamed to a file is the full trace: not with trace off")
     k = Kernel(plan, sset, seed=seed, until=until, realtime=realtime, time_scale=time_scale,
                inputs=scripted, ran_mean=ran_mean, max_instant_steps=max_instant_steps,
                max_events=max_events, record=trace)
-    header: dict[str, Any] = {
-        "program": file or prog.file,
-        "definition": name,
-        "term": term if term is not None else format_term(target),
-        "source_sha256": hashlib.sha256(text.encode()).hexdigest() if text else None,
-        "seed": seed,
-        "clock": "realtime" if realtime else "virtual",
-        "time_scale": time_scale if realtime else None,
-        "until": until,
-        "inputs": [f"{p}={v!r}@{t:g}" for p, v, t in scripted],
-        "ins": list(plan.ins),
-        "outs": list(plan.outs),
-        "sites": plan.sites,
-    }
+    # the result fields (status, reason, ...) are filled in when the run is over
+    header = run_header(k, plan, file=file or prog.file, name=name,
+                        term=term if term is not None else format_term(target), text=text,
+                        scripted=scripted)
     if not trace:
         header["recorded"] = RECORDED_OUTPUTS
     with streaming(trace_to, header) as writer:
