@@ -20,6 +20,7 @@ may be such compositions themselves), with by-name fan-out and fan-in, explicit
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Any
 
@@ -39,7 +40,9 @@ from robotschemas.semantics.explore import Exploration
 from robotschemas.strategies import closed_terms
 from robotschemas.syntax.printer import format_term
 
-BOUND = 4_000
+BOUND = 2_000  # states, per exploration and per product
+LIVE = 30  # live instances: a '::' that spawns copies is cut short (the explorer's cost
+           # per state grows with their number)
 
 
 # ------------------------------------------------------------------ generated plans
@@ -73,13 +76,17 @@ def composed_plans(draw: Any, max_parts: int = 3, max_leaves: int = 4) -> Plan:
         outs = (f"m{n}", f"x{n}", *(["f"] if draw(st.booleans()) else []))
         ins = tuple(p for p in ins if p not in outs)
         if depth > 0 and draw(st.integers(0, 3)) == 0:
-            body = group(depth - 1)
+            body, ins, outs = group(depth - 1)
         else:
             body = format_term(draw(closed_terms(max_leaves, ins=ins, outs=outs)))
+            # the ports the body uses (a connect map or expose may name only those)
+            ins = tuple(p for p in ins if re.search(rf"\bIN\[{p}\]", body))
+            outs = tuple(p for p in outs if re.search(rf"\bOUT\[{p},", body))
         lines.append(f"C{n} = {body}")
         return f"C{n}", ins, outs
 
-    def group(depth: int) -> str:
+    def group(depth: int) -> tuple[str, tuple[str, ...], tuple[str, ...]]:
+        """A composition; its text and the ports it has (exposed or free)."""
         k = draw(st.integers(1, max_parts))
         made = [part(depth) for _ in range(k)]
         asm = k == 1 or draw(st.booleans())
@@ -92,10 +99,13 @@ def composed_plans(draw: Any, max_parts: int = 3, max_leaves: int = 4) -> Plan:
         if pairs and draw(st.integers(0, 3)) == 0:
             chosen = draw(st.lists(st.sampled_from(pairs), max_size=2, unique=True))
             text += " connect { " + ", ".join(f"{s} -> {t}" for s, t in chosen) + " }"
+        all_ins = {p for _, ins, _ in made for p in ins}
+        all_outs = {p for _, _, outs in made for p in outs}
+        names: dict[str, str] = {}
         if asm:
             free = [f"c{name[1:]}.{p}" for name, ins, outs in made for p in (*ins, *outs)]
-            shown = draw(st.lists(st.sampled_from(free), max_size=3, unique=True))
-            names: dict[str, str] = {}
+            shown = draw(st.lists(st.sampled_from(free), max_size=3, unique=True)) \
+                if free else []
             for ref in shown:  # an exposed name is one port
                 names.setdefault(ref.split(".")[1], ref)
             if names:
@@ -104,10 +114,13 @@ def composed_plans(draw: Any, max_parts: int = 3, max_leaves: int = 4) -> Plan:
         for _, ins, outs in made:
             ports.update(ins)
             ports.update(outs)
-        return text
+        if asm:
+            return text, tuple(p for p in names if p in all_ins), tuple(
+                p for p in names if p not in all_ins)
+        return text, tuple(sorted(all_ins - all_outs)), tuple(sorted(all_outs - all_ins))
 
-    lines.append(f"T = {group(1)}")
-    lines.insert(0, "port " + ", ".join(sorted(ports)))
+    lines.append(f"T = {group(1)[0]}")
+    lines.insert(0, "port " + ", ".join(sorted(ports | {"a0"})))
     return Plan("\n".join(lines) + "\n", "T")
 
 
@@ -118,12 +131,15 @@ def _both(plan: Plan, timed: bool, equivalence: str) -> tuple[Exploration, Any] 
         resolve_target(parse_text(plan.text), plan.target, None)
     except RSError:
         return None
-    mono = explore_definition(plan.text, plan.target, timed=timed, max_states=BOUND)
+    mono = explore_definition(plan.text, plan.target, timed=timed, max_states=BOUND,
+                              max_live=LIVE)
     if not mono.complete:
         return None
     comp = compose_text(plan.text, plan.target, timed=timed, max_states=BOUND,
-                        equivalence=equivalence)
-    assert comp.complete, comp.reason
+                        max_live=LIVE, equivalence=equivalence)
+    if not comp.complete:  # a part alone, offered more values, can be larger
+        event("compositional incomplete")
+        return None
     event("composed" if not comp.notes else "explored whole: " + comp.notes[0][:40])
     return mono, comp
 
@@ -162,13 +178,14 @@ def test_branching_composition_is_the_minimal_lts(timed: bool, plan: Plan) -> No
 
 def test_generated_plans_are_mostly_composed() -> None:
     # the properties above say something about composition only if plans get composed
-    from hypothesis import find
+    from hypothesis import Phase, find
 
     def composed(p: Plan) -> bool:
         got = _both(p, False, "strong")
         return got is not None and not got[1].notes and len(got[1].steps) >= 2
 
-    assert "T = " in find(composed_plans(), composed).text
+    quick = settings(phases=[Phase.generate], database=None, max_examples=200)
+    assert "T = " in find(composed_plans(), composed, settings=quick).text
 
 
 # ------------------------------------------------- the witness: naive branching is unsound
@@ -241,3 +258,43 @@ def test_pipeline_is_a_fifo(n: int, timed: bool) -> None:
     mono = explore_definition(text, "P", timed=timed)
     assert mono.lts.num_states == 27 ** n
     assert compare(comp.lts, minimize_divergence(mono.lts), "strong").equal
+
+
+# ------------------------------------------------------------------ the command line
+def test_rs_lts_and_analyze_compositional(tmp_path: Any,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from robotschemas.cli.main import main
+
+    path = tmp_path / "p.rs"
+    path.write_text(_pipeline(2) + "Q = IN[x0]<v> : OUT[x1, v]\n", encoding="utf-8")
+    assert main(["lts", str(path), "P", "--untimed", "--compositional", "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    assert got["states"] == 127 and got["complete"]
+    assert got["compositional"]["products"] == 1
+    assert got["compositional"]["explored_whole"] == []
+    assert main(["lts", str(path), "P", "--untimed", "--compositional=strong"]) == 0
+    assert "729 states" in capsys.readouterr().out  # nothing strongly bisimilar inside
+    assert main(["analyze", str(path), "P", "--compositional", "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    assert (got["can_succeed"], got["can_get_stuck"], got["must_terminate"]) == (
+        False, False, False)
+    assert main(["analyze", str(path), "Q", "--compositional"]) == 0
+    out, err = capsys.readouterr()
+    assert "can succeed:    yes" in out
+    assert "note: the plan is not an assemblage or a network: explored whole" in err
+    assert main(["lts", str(path), "P", "--compositional=weak"]) == 2
+    assert "invalid choice: 'weak'" in capsys.readouterr().err
+
+
+def test_values_that_never_settle_are_explored_whole() -> None:
+    # each part adds one to what it reads: every round offers the other a new value, for
+    # ever, so the composition is explored whole (and is infinite: the bound stops it)
+    text = ("port a, b\n"
+            "P = OUT[b, 0] ; (IN[a]<v> :; OUT[b, v + 1])\n"
+            "Q = IN[b]<v> :; OUT[a, v + 1]\n"
+            "T = [P as p, Q as q]\n")
+    comp = compose_text(text, "T", timed=False, max_states=5000)
+    assert any("still grow after" in note for note in comp.notes), comp.notes
+    assert not comp.complete

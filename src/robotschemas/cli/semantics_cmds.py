@@ -25,8 +25,8 @@ from .files import Outputs
 if TYPE_CHECKING:
     from ..semantics.explore import Exploration, Progress
 
-__all__ = ["add_exploration_options", "explore_resolved", "explore_target", "load_target",
-           "register"]
+__all__ = ["add_compositional_option", "add_exploration_options", "explore_resolved",
+           "explore_target", "load_target", "register"]
 
 
 def add_exploration_options(p: argparse.ArgumentParser) -> None:
@@ -41,6 +41,15 @@ def add_exploration_options(p: argparse.ArgumentParser) -> None:
     add_importer_options(p)
 
 
+def add_compositional_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--compositional", nargs="?", const="branching", default=None,
+                   choices=("branching", "strong"), metavar="EQUIVALENCE",
+                   help="build the LTS bottom-up over the plan's assemblages and networks, "
+                   "minimising every part and every product (branching: the default, "
+                   "the plan's LTS minimised modulo divergence-preserving branching "
+                   "bisimilarity; strong: strongly bisimilar to the plan's LTS)")
+
+
 def _add_target(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", help="an RS file (or a BehaviorTree.CPP .xml tree)")
     p.add_argument("name", nargs="?", help="the definition to explore")
@@ -52,6 +61,7 @@ def register(sub: Any) -> None:
     p = sub.add_parser("lts", help="build a plan's labelled transition system")
     _add_target(p)
     add_exploration_options(p)
+    add_compositional_option(p)
     p.add_argument("--aut", metavar="OUT", help="write the LTS in Aldebaran .aut format")
     p.add_argument("--dot", metavar="OUT", help="write the LTS as graphviz DOT text")
     p.add_argument("--svg", metavar="OUT", help="draw the LTS as SVG (needs graphviz)")
@@ -65,6 +75,7 @@ def register(sub: Any) -> None:
                        help="can a plan succeed, abort, get stuck; must it terminate")
     _add_target(p)
     add_exploration_options(p)
+    add_compositional_option(p)
     p.add_argument("--trace", metavar="LABELS",
                    help="also check whether this observable trace is possible, e.g. "
                    "'a?1, b!1' (tau skipped; tick skipped unless --timed)")
@@ -112,11 +123,19 @@ def load_target(path: str, name: str | None, expr: str | None,
 
 def explore_resolved(model: Any, term: Any, name: str | None, args: argparse.Namespace,
                      show_progress: bool = True) -> Exploration:
-    """Explore ``term`` of ``model`` with the exploration options of ``args``."""
+    """Explore ``term`` of ``model`` with the exploration options of ``args``
+    (compositionally with ``--compositional``)."""
     from ..semantics.compile import Compiler
     from ..semantics.explore import explore
 
     compiler = Compiler(model)
+    equivalence = getattr(args, "compositional", None)
+    if equivalence is not None:
+        from ..compose import compositional
+
+        return compositional(model, term, timed=not args.untimed, max_states=args.max_states,
+                             max_live=args.max_live, equivalence=equivalence,
+                             compiler=compiler)
     node = compiler.term(term)
     what = name or "the term"
     with _progress(show_progress, what) as progress:
@@ -125,6 +144,8 @@ def explore_resolved(model: Any, term: Any, name: str | None, args: argparse.Nam
 
 
 def _report_problems(exp: Exploration) -> None:
+    for note in getattr(exp, "notes", ()):
+        sys.stderr.write(f"rs: note: {note}\n")
     for message, span in exp.problems:
         where = f"{span}: " if span.line else ""
         consequence = "" if "outside the port's domain" in message else \
@@ -170,6 +191,9 @@ def cmd_lts(args: argparse.Namespace) -> int:
         "abort_states": int((lts.status == ABORT).sum()),
         "stuck_states": len(stuck),
     }
+    built = _built(exp)
+    if built is not None:
+        summary["compositional"] = built
     _report_problems(exp)
     if args.json:
         emit_json(summary)
@@ -178,15 +202,32 @@ def cmd_lts(args: argparse.Namespace) -> int:
     sys.stdout.write(
         f"{args.name or 'term'}: {plural(lts.num_states, 'state')}, "
         f"{plural(lts.num_transitions, 'transition')}"
-        f" ({'complete' if exp.complete else 'INCOMPLETE'}; {exp.seconds:.2f} s, "
-        f"{rate:,.0f} states/s)\n"
+        f" ({'complete' if exp.complete else 'INCOMPLETE'}; {exp.seconds:.2f} s"
+        f"{'' if built is not None else f', {rate:,.0f} states/s'})\n"
         f"  ended ok: {summary['ok_states']}, ended abort: {summary['abort_states']}, "
         f"stuck: {len(stuck)}\n"
         f"  labels: {' '.join(sorted(lts.labels)) or '(none)'}\n")
+    if built is not None:
+        sys.stdout.write(
+            f"  built compositionally ({args.compositional}): "
+            f"{plural(built['explorations'], 'part')} explored alone, "
+            f"{plural(built['products'], 'product')}, largest {built['largest']:,} states\n")
     for what, path in (("aut", args.aut), ("dot", args.dot), ("svg", args.svg)):
         if path:
             sys.stdout.write(f"  wrote {path} ({what})\n")
     return 0
+
+
+def _built(exp: Exploration) -> dict[str, Any] | None:
+    """How a compositional LTS was built (None for the explorer's)."""
+    if getattr(exp, "steps", None) is None:
+        return None
+    from ..compose import CompositionalExploration
+
+    assert isinstance(exp, CompositionalExploration)
+    return {"explorations": len(exp.leaves), "products": len(exp.steps),
+            "largest": exp.largest, "seconds": round(exp.seconds, 3),
+            "explored_whole": list(exp.notes)}
 
 
 def _yes_no(v: bool | None) -> str:
@@ -210,8 +251,12 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     exp = explore_resolved(model, term, args.name, args, not args.json)
     result = analyse(exp, trace, args.timed)
     _report_problems(exp)
+    built = _built(exp)
     if args.json:
-        emit_json(result.to_json())
+        answer = result.to_json()
+        if built is not None:
+            answer["compositional"] = built
+        emit_json(answer)
         return 0
     out = [
         f"{args.name or 'term'}: {plural(result.states, 'state')}, "
@@ -223,6 +268,10 @@ def cmd_analyze(args: argparse.Namespace) -> int:
         + (f"  ({plural(len(result.stuck), 'stuck state')})" if result.stuck else ""),
         f"  must terminate: {_yes_no(result.must_terminate)}",
     ]
+    if built is not None:
+        out.insert(1, f"  (the LTS minimised compositionally, {args.compositional}: "
+                   f"{plural(built['products'], 'product')}, largest "
+                   f"{built['largest']:,} states)")
     if result.stuck_trace is not None:
         shown = ", ".join(result.stuck_trace) or "(at once, before any step)"
         out.append(f"  shortest way to get stuck: {shown}")

@@ -79,8 +79,13 @@ from .open_lts import (
 from .product import Wiring, product
 from .reduce import reduce_open
 
-__all__ = ["CompositionalExploration", "Step", "close", "compose_text", "compositional",
-           "finish"]
+#: how often the parts of one composition are explored again because a source writes
+#: values its targets were not offered (a counter in a loop, v + 1 each round, would
+#: never settle; such a composition is explored whole)
+MAX_VALUE_ROUNDS = 16
+
+__all__ = ["MAX_VALUE_ROUNDS", "CompositionalExploration", "Step", "close", "compose_text",
+           "compositional", "finish"]
 
 
 @dataclass(frozen=True)
@@ -235,7 +240,12 @@ class _Builder:
             doms.append(d)
         opens: list[Open | None] = [None] * k
         todo = set(range(k))
+        rounds = 0
         while todo:  # the values on connections: until no source writes a new one
+            rounds += 1
+            if rounds > MAX_VALUE_ROUNDS:
+                raise NotCompositional(f"the values on its connections still grow after "
+                                       f"{MAX_VALUE_ROUNDS} rounds")
             for i in sorted(todo):
                 opens[i] = self.build(n.comps[i], env,
                                       {p: tuple(v.values()) for p, v in doms[i].items()})
