@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from ..equivalence._common import csr, gather_ranges, members
+from ..equivalence._common import reachable_from
 from ..errors import RSError
 from ..expressions import Value, format_value
 from ..semantics.core import ENDED
@@ -119,22 +119,6 @@ class Open:
     @property
     def num_states(self) -> int:
         return self.lts.num_states
-
-
-def reachable_from(n: int, src: IntArray, dst: IntArray, starts: IntArray) -> BoolArray:
-    """Which of ``n`` states the transitions ``src -> dst`` reach from ``starts``."""
-    order, offsets = csr(src, n)
-    succ = dst[order]
-    seen = np.zeros(n, dtype=np.bool_)
-    seen[starts] = True
-    frontier = np.unique(starts)
-    while frontier.size:
-        pos, _ = gather_ranges(offsets[frontier], offsets[frontier + 1] - offsets[frontier])
-        nxt = members(succ[pos], n)
-        nxt = nxt[~seen[nxt]]
-        seen[nxt] = True
-        frontier = nxt
-    return seen
 
 
 def restrict_open(o: Open, keep_transitions: BoolArray | None = None) -> Open:

@@ -173,15 +173,20 @@ def gather_ranges(starts: IntArray, lengths: IntArray) -> tuple[IntArray, IntArr
 
 def reachable(lts: LTS) -> BoolArray:
     """Which states are reachable from the initial state."""
-    n = lts.num_states
-    order, offsets = csr(lts.src, n)
-    dst = lts.dst[order]
+    return reachable_from(lts.num_states, lts.src, lts.dst,
+                          np.array([lts.initial], dtype=np.int64))
+
+
+def reachable_from(n: int, src: IntArray, dst: IntArray, starts: IntArray) -> BoolArray:
+    """Which of ``n`` states the transitions ``src -> dst`` reach from ``starts``."""
+    order, offsets = csr(src, n)
+    succ = dst[order]
     seen = np.zeros(n, dtype=np.bool_)
-    seen[lts.initial] = True
-    frontier = np.array([lts.initial], dtype=np.int64)
+    seen[starts] = True
+    frontier = np.unique(starts)
     while frontier.size:
         pos, _ = gather_ranges(offsets[frontier], offsets[frontier + 1] - offsets[frontier])
-        nxt = members(dst[pos], n)
+        nxt = members(succ[pos], n)
         nxt = nxt[~seen[nxt]]
         seen[nxt] = True
         frontier = nxt
