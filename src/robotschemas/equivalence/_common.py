@@ -181,14 +181,19 @@ def reachable(lts: LTS) -> BoolArray:
         core.reachable(lts.initial, np.ascontiguousarray(lts.src, dtype=np.int64),
                        np.ascontiguousarray(lts.dst, dtype=np.int64), seen_out)
         return seen_out
-    order, offsets = csr(lts.src, n)
-    dst = lts.dst[order]
+    return reachable_from(n, lts.src, lts.dst, np.array([lts.initial], dtype=np.int64))
+
+
+def reachable_from(n: int, src: IntArray, dst: IntArray, starts: IntArray) -> BoolArray:
+    """Which of ``n`` states the transitions ``src -> dst`` reach from ``starts``."""
+    order, offsets = csr(src, n)
+    succ = dst[order]
     seen = np.zeros(n, dtype=np.bool_)
-    seen[lts.initial] = True
-    frontier = np.array([lts.initial], dtype=np.int64)
+    seen[starts] = True
+    frontier = np.unique(starts)
     while frontier.size:
         pos, _ = gather_ranges(offsets[frontier], offsets[frontier + 1] - offsets[frontier])
-        nxt = members(dst[pos], n)
+        nxt = members(succ[pos], n)
         nxt = nxt[~seen[nxt]]
         seen[nxt] = True
         frontier = nxt

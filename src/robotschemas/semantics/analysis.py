@@ -254,7 +254,10 @@ def analyse(exp: Exploration, trace: Sequence[str] | None = None,
     has_abort = bool(np.any(lts.status == ABORT))
     can_succeed = True if has_ok else (False if complete else None)
     can_abort = True if has_abort else (False if complete else None)
-    can_get_stuck = True if stuck else (False if complete else None)
+    # an exploration without its states (a compositional LTS: its states are classes)
+    # cannot tell a stuck state from an idle one: both answers are then left open
+    untold = bool(stuck) and len(exp.states) < lts.num_states
+    can_get_stuck = None if untold else (True if stuck else (False if complete else None))
     if stuck or idle:
         must: bool | None = False
     elif not complete:
@@ -264,7 +267,8 @@ def analyse(exp: Exploration, trace: Sequence[str] | None = None,
     result = Analysis(lts.num_states, lts.num_transitions, complete, can_succeed, can_abort,
                       can_get_stuck, must, stuck, stuck_trace, reason=exp.reason,
                       stuck_state=target, idle=idle,
-                      can_idle=True if idle else (False if complete else None),
+                      can_idle=None if untold else (True if idle else (False if complete
+                                                                       else None)),
                       idle_trace=_path(lts, parent, via, resting) if resting is not None
                       else None, idle_state=resting)
     if trace is not None:
