@@ -157,7 +157,8 @@ def algebra(console: Console) -> None:
     def said(r, p) -> None:  # type: ignore[no-untyped-def]
         if p.done % 10 == 0 and p.remaining is not None and p.done < p.total:
             console.print(f"  {p.done}/{p.total} laws decided, about "
-                          f"{p.remaining:.0f} s left")
+                          f"{p.remaining:.0f} s left at this rate (at most {p.at_most:g} "
+                          "CPU s per process: each law stops at its budget)")
 
     results = check_laws(LAWS, settings, jobs=jobs, on_result=said)
     table = Table()

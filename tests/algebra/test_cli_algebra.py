@@ -112,7 +112,9 @@ def test_laws_say_each_verdict_as_it_comes_and_the_settings(
                         "in 2 processes")
     assert sorted(line.split("] ")[1].split(":")[0] for line in lines[1:]) == [
         "net-comm", "seq-comm-;"]
-    assert any("left)" in line for line in lines[1:]) and lines[-1].startswith("  [2/2] ")
+    # 2 laws in 2 processes: after the first, one law is left, at most one budget
+    assert any("left at this rate, at most 60 CPU s per process)" in line
+               for line in lines[1:]) and lines[-1].startswith("  [2/2] ")
     assert "net-comm" in out and out.rstrip().endswith("or docs/laws.md)")
     assert "strong: 2 claims agree with the semantics, 0 disagree" in out
 

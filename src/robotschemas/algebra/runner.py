@@ -77,6 +77,9 @@ class Progress:
     elapsed: float
     #: the time the rest should take at the rate so far (None before the first law)
     remaining: float | None
+    #: a bound on the CPU seconds the rest can take: each law stops at its budget
+    #: (the laws left, in rounds of ``jobs`` processes, times the budget)
+    at_most: float = 0.0
 
 
 class Interrupted(Exception):
@@ -136,8 +139,10 @@ def check_laws(laws: Sequence[Law], settings: Settings, *, jobs: int = 1,
         if on_result is not None:
             elapsed = time.perf_counter() - began
             left = len(laws) - len(done)
+            rounds = -(-left // max(1, min(jobs, len(laws))))
             on_result(result, Progress(len(done), len(laws), elapsed,
-                                       elapsed / len(done) * left))
+                                       elapsed / len(done) * left,
+                                       rounds * settings.budget))
 
     def ordered() -> list[LawResult]:
         return [done[law.name] for law in laws if law.name in done]

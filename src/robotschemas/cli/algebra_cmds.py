@@ -85,7 +85,9 @@ def cmd_laws(args: argparse.Namespace) -> int:
         verdicts = ", ".join(f"{e} {verdict_word(r, e)}" for e in settings.equivalences)
         agree = {True: "agrees", False: "DISAGREES", None: "?"}[
             r.confirmed(settings.equivalences[0])]
-        rest = "" if p.done == p.total else f"; about {_duration(p.remaining)} left"
+        rest = "" if p.done == p.total else (
+            f"; about {_duration(p.remaining)} left at this rate, at most "
+            f"{p.at_most:g} CPU s per process")
         sys.stderr.write(f"  [{p.done}/{p.total}] {r.law.name}: {verdicts} ({agree}; "
                          f"{r.seconds:.1f} s{rest})\n")
         sys.stderr.flush()
