@@ -27,153 +27,37 @@ from __future__ import annotations
 
 import gc
 import time
-from collections import deque
-from collections.abc import Callable
+from array import array
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TypeVar, overload
 
 import numpy as np
 
 from .._limits import deep_recursion
-from ..errors import RSRuntimeError, Span
-from ..expressions import Value, format_value
+from ..errors import Span
 from ..syntax.model import Model
 from .compile import Compiler
-from .core import ENDED, LAZY, TAU, Ctx, Node, State
-from .lts import ABORT, LTS, OK, RUNNING, TICK
-from .sequential import ZeroTimeLoop
+from .core import Node
+from .lts import LTS
+from .packed import Overflow, packed_space
+from .successors import (
+    CREATING,
+    DEEP,
+    Move,
+    RootState,
+    Successors,
+    Unexpandable,
+    describe_root,
+    root_status,
+    successors,
+)
 
-__all__ = ["CREATING", "DEEP", "Exploration", "Successors", "Unexpandable", "describe_root",
-           "explore", "root_status", "successors"]
+__all__ = ["CREATING", "DEEP", "Exploration", "PackedStates", "Successors", "Unexpandable",
+           "describe_root", "explore", "root_status", "successors"]
 
-RootState = tuple[State, tuple[Value | None, ...]]
-Move = tuple[str, RootState]
-DEEP = "a state is nested too deeply to expand (an unbounded recursion)"
-
-
-class _Creating:
-    def __repr__(self) -> str:
-        return "CREATING"
-
-
-#: marks the pseudo-state of a process created in one of several ways
-CREATING = _Creating()
 Progress = Callable[[int, int, int], None]  # states, transitions, frontier
-
-
-class Unexpandable(Exception):  # a signal between two drivers, not an error
-    """A state that a bound keeps from being expanded (``reason`` says which)."""
-
-    def __init__(self, reason: str) -> None:
-        super().__init__(reason)
-        self.reason = reason
-
-
-@dataclass(frozen=True)
-class Successors:
-    """The LTS of one compiled term, on the fly.
-
-    ``moves(state)`` lists ``(label, target)`` for every transition of ``state``; it
-    raises :class:`Unexpandable` when a bound (live instances, nesting) keeps the
-    state from being expanded, and :class:`~robotschemas.errors.RSRuntimeError` for a
-    zero-time loop.  ``ctx.problems`` collects the run-time errors met so far.
-    """
-
-    initial: RootState
-    moves: Callable[[RootState], list[Move]]
-    ports: tuple[str, ...]
-    ctx: Ctx
-
-
-def successors(node: Node, model: Model, *, timed: bool = True,
-               max_live: int | None = 1_000, compiler: Compiler | None = None) -> Successors:
-    """The initial state of ``node``'s LTS and its successor function (module doc)."""
-    ctx = Ctx(timed=timed)
-    uses_exists = bool(compiler and compiler.uses_exists)
-    ins, outs = node.ins, node.outs
-    ports = ins + outs
-    nin = len(ins)
-    nports = len(ports)
-    domains = [tuple(model.domain(p)) for p in ins]
-    env = dict(compiler.base_env) if compiler else dict(model.enum_constants)
-    try:
-        firsts = node.start(env, ctx)
-    except ZeroTimeLoop as e:
-        raise RSRuntimeError(e.message) from None
-    empty: tuple[Value | None, ...] = (None,) * nports
-    # several ways to be created: a pseudo-state "being created" leads to each by tau
-    root: RootState = (firsts[0], empty) if len(firsts) == 1 else ((CREATING, tuple(
-        firsts)), empty)
-    writes = [list(zip(dom, [f"{p}?{format_value(v)}" for v in dom], strict=True))
-              for p, dom in zip(ins, domains, strict=True)]
-    port_index = {p: i for i, p in enumerate(ports)}
-    read_labels: dict[tuple[int, Value], str] = {}
-
-    def read_label(j: int, v: Value) -> str:
-        text = read_labels.get((j, v))
-        if text is None:
-            text = read_labels[(j, v)] = f"{ports[j]}!{format_value(v)}"
-        return text
-
-    check_live = max_live is not None and (compiler is None or compiler.may_grow)
-    live_limit = max_live if max_live is not None else 0
-
-    def moves(rs: RootState) -> list[Move]:
-        ts, slots = rs
-        head = ts[0]
-        out: list[Move] = []
-        push = out.append
-        if head is CREATING:
-            for f in ts[1]:
-                push((TAU, (f, slots)))
-            return out
-        ticks: list[State] | tuple[()] = ()
-        # an ended process takes no step, but what it wrote can still be read (below)
-        if head is not ENDED:
-            if check_live and head.live(ts) > live_limit:
-                raise Unexpandable(f"the live-instance bound ({max_live} instances) was "
-                                   "reached")
-            view = {p: v for p, v in zip(ports, slots, strict=True) if v is not None}
-            if uses_exists:
-                alive: set[str] = set()
-                head.alive_schemas(ts, alive)
-                ctx.alive = [frozenset(alive)]
-            try:
-                steps = head.steps(ts, view, ctx)
-                urgent = False
-                for st in steps:
-                    if st[3] != LAZY:
-                        urgent = True
-                        break
-                ticks = head.tick(ts, ctx) if timed and not urgent else ()
-            except ZeroTimeLoop as e:
-                raise RSRuntimeError(e.message) from None
-            except RecursionError:
-                raise Unexpandable(DEEP) from None
-            for label, ns, eff, _ in steps:
-                if eff:
-                    ls = list(slots)
-                    for p, v in eff:
-                        ls[port_index[p]] = v
-                    push((label, (ns, tuple(ls))))
-                else:
-                    push((label, (ns, slots)))
-            for i in range(nin):
-                if slots[i] is None:
-                    for v, text in writes[i]:
-                        ls = list(slots)
-                        ls[i] = v
-                        push((text, (ts, tuple(ls))))
-        for j in range(nin, nports):
-            v = slots[j]
-            if v is not None:
-                ls = list(slots)
-                ls[j] = None
-                push((read_label(j, v), (ts, tuple(ls))))
-        for ns in ticks:
-            push((TICK, (ns, slots)))
-        return out
-
-    return Successors(root, moves, ports, ctx)
+K = TypeVar("K")
 
 
 @dataclass
@@ -184,7 +68,7 @@ class Exploration:
     complete: bool
     reason: str | None
     problems: list[tuple[str, Span]] = field(default_factory=list)
-    states: list[RootState] = field(default_factory=list)
+    states: Sequence[RootState] = field(default_factory=list)
     ports: tuple[str, ...] = ()
     seconds: float = 0.0
     frontier: set[int] = field(default_factory=set)
@@ -192,20 +76,6 @@ class Exploration:
     def describe(self, state: int) -> str:
         """A readable description of LTS state ``state``."""
         return describe_root(self.states[state], self.ports)
-
-
-def describe_root(rs: RootState, ports: tuple[str, ...]) -> str:
-    """A readable description of an LTS state: the process, then the full slots."""
-    ts, slots = rs
-    if ts[0] is ENDED:
-        text = "ok" if ts[1] == OK else "abort"
-    elif ts[0] is CREATING:
-        text = "(being created)"
-    else:
-        text = ts[0].describe(ts)
-    full = [f"{p}={format_value(v)}" for p, v in zip(ports, slots, strict=True)
-            if v is not None]
-    return text + (f" | {' '.join(full)}" if full else "")
 
 
 def explore(
@@ -218,50 +88,97 @@ def explore(
     max_transitions: int | None = 20_000_000,
     progress: Progress | None = None,
     compiler: Compiler | None = None,
+    packed: bool = True,
 ) -> Exploration:
-    """Breadth-first exploration of the LTS of ``node`` (compiled from ``model``)."""
+    """Breadth-first exploration of the LTS of ``node`` (compiled from ``model``).
+
+    ``packed`` (the default) stores every state as one integer
+    (:mod:`~robotschemas.semantics.packed`); ``False`` stores the states of
+    :func:`successors` as they are (the reference the packed path is tested against).
+    Either way the LTS is the same, state numbers included.
+    """
     with deep_recursion():
         return _explore(node, model, timed, max_states, max_live, max_transitions, progress,
-                        compiler)
+                        compiler, packed)
 
 
 def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: int | None,
              max_transitions: int | None, progress: Progress | None,
-             compiler: Compiler | None) -> Exploration:
+             compiler: Compiler | None, packed: bool) -> Exploration:
     if max_states < 1:
         raise ValueError("max_states must be at least 1")
     began = time.perf_counter()
     space = successors(node, model, timed=timed, max_live=max_live, compiler=compiler)
-    moves_of = space.moves
-    root = space.initial
-    index: dict[RootState, int] = {root: 0}
-    states: list[RootState] = [root]
-    status: list[int] = [root_status(root)]
-    labels: dict[str, int] = {}
-    src: list[int] = []
-    lab: list[int] = []
-    dst: list[int] = []
-    queue = deque([0])
+    bounds = (max_states, max_transitions, progress)
+    if packed:
+        try:
+            ps = packed_space(space, timed)
+            found, keys = _bfs(ps.initial, ps.moves, ps.status, ps.labels, *bounds)
+            states: Sequence[RootState] = PackedStates(keys, ps.decode)
+        except Overflow:  # more distinct values than the fields hold: start again
+            space = successors(node, model, timed=timed, max_live=max_live,
+                               compiler=compiler)
+            packed = False
+    if not packed:
+        labels: list[str] = []
+        found, states = _bfs(space.initial, _numbered(space.moves, labels), root_status,
+                             labels, *bounds)
+    lts, complete, reason, frontier = found
+    problems = list(space.ctx.problems.items())
+    return Exploration(lts, complete, reason, problems, states, space.ports,
+                       time.perf_counter() - began, frontier)
+
+
+def _numbered(moves: Callable[[RootState], list[Move]], labels: list[str]
+              ) -> Callable[[RootState], list[tuple[int, RootState]]]:
+    """``moves`` with label numbers (into ``labels``, which grows) for label texts."""
+    number: dict[str, int] = {}
+
+    def numbered(rs: RootState) -> list[tuple[int, RootState]]:
+        out = []
+        for text, target in moves(rs):
+            a = number.get(text)
+            if a is None:
+                a = number[text] = len(labels)
+                labels.append(text)
+            out.append((a, target))
+        return out
+
+    return numbered
+
+
+Found = tuple[LTS, bool, str | None, set[int]]  # the LTS, complete, reason, frontier
+
+
+def _bfs(root: K, moves_of: Callable[[K], list[tuple[int, K]]],
+         status_of: Callable[[K], int], labels: list[str], max_states: int,
+         max_transitions: int | None, progress: Progress | None) -> tuple[Found, list[K]]:
+    """Breadth-first search from ``root``: states are numbered in the order they are
+    found, so the queue is the list of states from the one being expanded on."""
+    index: dict[K, int] = {root: 0}
+    states: list[K] = [root]
+    status = array("b", [status_of(root)])
+    src, lab, dst = array("q"), array("q"), array("q")
     frontier: set[int] = set()  # states not expanded because a bound was reached
     complete = True
     reason: str | None = None
-    count = 0
-    index_get, labels_get = index.get, labels.get
+    s = 0
+    index_get = index.get
     src_append, lab_append, dst_append = src.append, lab.append, dst.append
-    states_append, status_append, queue_append = states.append, status.append, queue.append
+    states_append, status_append = states.append, status.append
 
-    def bfs() -> None:
-        nonlocal complete, reason, count
-        while queue:
-            s = queue.popleft()
+    def search() -> None:
+        nonlocal complete, reason, s
+        while s < len(states):
             try:
                 moves = moves_of(states[s])
             except Unexpandable as e:
                 complete = False
                 reason = e.reason
                 frontier.add(s)
+                s += 1
                 continue
-            for label, target in moves:
+            for a, target in moves:
                 t = index_get(target)
                 if t is None:
                     if len(states) >= max_states:
@@ -272,55 +189,78 @@ def _explore(node: Node, model: Model, timed: bool, max_states: int, max_live: i
                     t = len(states)
                     index[target] = t
                     states_append(target)
-                    status_append(root_status(target))
-                    queue_append(t)
-                a = labels_get(label)
-                if a is None:
-                    a = labels[label] = len(labels)
+                    status_append(status_of(target))
                 src_append(s)
                 lab_append(a)
                 dst_append(t)
-            count += 1
+            s += 1
             if max_transitions is not None and len(src) > max_transitions:
                 # a tick with n RANs running has 2**n successors: few states, but
                 # more transitions than memory holds
                 complete = False
                 reason = f"the transition bound ({max_transitions} transitions) was reached"
                 return
-            if progress is not None and count % 5000 == 0:
-                progress(len(states), len(src), len(queue))
+            if progress is not None and s % 5000 == 0:
+                progress(len(states), len(src), len(states) - s)
     gc_was_on = gc.isenabled()
-    gc.disable()  # states are acyclic tuples: collecting them is wasted work
+    gc.disable()  # states are acyclic: collecting them is wasted work
     try:
         while True:
             try:
-                bfs()
+                search()
                 break
             except RecursionError:  # hashing a very deeply nested state
                 complete = False
                 reason = DEEP
+                frontier.add(s)
+                s += 1
     finally:
         if gc_was_on:
             gc.enable()
-    frontier.update(queue)
-    names = tuple(sorted(labels, key=labels.__getitem__))
+    frontier.update(range(s, len(states)))
+    index.clear()  # before the arrays are copied: a lower peak
+    names, numbers = _first_use(labels, np.frombuffer(lab, dtype=np.int64))
     lts = LTS(
         labels=names,
         initial=0,
-        status=np.asarray(status, dtype=np.int8),
-        src=np.asarray(src, dtype=np.int64),
-        lab=np.asarray(lab, dtype=np.int64),
-        dst=np.asarray(dst, dtype=np.int64),
+        status=np.frombuffer(status, dtype=np.int8).copy(),
+        src=np.frombuffer(src, dtype=np.int64).copy(),
+        lab=numbers,
+        dst=np.frombuffer(dst, dtype=np.int64).copy(),
         complete=complete,
     )
-    problems = list(space.ctx.problems.items())
-    return Exploration(lts, complete, reason, problems, states, space.ports,
-                       time.perf_counter() - began, frontier)
+    return (lts, complete, reason, frontier), states
 
 
-def root_status(rs: RootState) -> int:
-    """RUNNING, OK or ABORT: the status of an LTS state."""
-    ts = rs[0]
-    if ts[0] is ENDED:
-        return OK if ts[1] == OK else ABORT
-    return RUNNING
+def _first_use(labels: list[str], lab: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
+    """The labels that occur, numbered in the order of their first transition (a label
+    may have been numbered before it occurs, or never occur)."""
+    if not len(lab):
+        return (), lab.copy()
+    used, first = np.unique(lab, return_index=True)
+    order = used[np.argsort(first)]
+    renumber = np.zeros(len(labels), dtype=np.int64)
+    renumber[order] = np.arange(len(order))
+    return tuple(labels[i] for i in order), renumber[lab]
+
+
+class PackedStates(Sequence[RootState]):
+    """The states of a packed exploration, unpacked when read."""
+
+    def __init__(self, keys: list[int], decode: Callable[[int], RootState]) -> None:
+        self._keys = keys
+        self._decode = decode
+
+    def __len__(self) -> int:
+        return len(self._keys)
+
+    @overload
+    def __getitem__(self, i: int) -> RootState: ...
+
+    @overload
+    def __getitem__(self, i: slice) -> list[RootState]: ...
+
+    def __getitem__(self, i: int | slice) -> RootState | list[RootState]:
+        if isinstance(i, slice):
+            return [self._decode(k) for k in self._keys[i]]
+        return self._decode(self._keys[i])
