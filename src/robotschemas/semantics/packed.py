@@ -27,9 +27,13 @@ same order (``tests/properties/test_packed.py`` compares the two on generated pl
 Examples
 --------
 >>> from robotschemas.loader import explore_term
->>> r = explore_term("port a, b", "(IN[a]<v> :; OUT[b, v], NULL)", timed=False)
+>>> plan = "(IN[a]<v> :; OUT[b, v], IN[b]<w> :; OUT[c, w])"
+>>> r = explore_term("port a, b, c", plan, timed=False)
 >>> r.lts.num_states, r.describe(0)
-(18, 'IN[a]')
+(729, '((IN[a]) : ..., (IN[b]) : ...)')
+>>> plain = explore_term("port a, b, c", plan, timed=False, packed=False)
+>>> plain.lts.num_transitions == r.lts.num_transitions, plain.describe(9) == r.describe(9)
+(True, True)
 """
 
 from __future__ import annotations
@@ -235,7 +239,6 @@ def _composition(root: ConcNode, space: Successors, values: _Table,
         masks.append(m)
     caches: list[dict[int, tuple[tuple[int, int, int, Any], ...]]] = [
         {} for _ in range(ncomps)]
-    SPECIAL = 0  # a delta of 0 never marks a real move's target: see _special below
 
     def comp_moves(i: int, sub: int) -> tuple[tuple[int, int, int, Any], ...]:
         code = comp_code(sub, i)
@@ -246,7 +249,7 @@ def _composition(root: ConcNode, space: Successors, values: _Table,
         out: list[tuple[int, int, int, Any]] = []
         for lab, ns, own_changes, up, urg in root._component_moves(i, cs, vals, ctx):
             if ns[0] is ENDED:
-                out.append((label(lab), SPECIAL, urg, (ns, own_changes, up)))
+                out.append((label(lab), 0, urg, (ns, own_changes, up)))  # settled in special()
                 continue
             delta = (tables[i](ns) - code) << comp_shift[i]
             for k, v in own_changes:
