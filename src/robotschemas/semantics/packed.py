@@ -237,49 +237,72 @@ def _composition(root: ConcNode, space: Successors, values: _Table,
         for _, _, s in where[i]:
             m |= field(s)
         masks.append(m)
-    caches: list[dict[int, tuple[tuple[int, int, int, Any], ...]]] = [
+    caches: list[dict[int, tuple[tuple[int, int, int, int], ...]]] = [
         {} for _ in range(ncomps)]
 
-    def comp_moves(i: int, sub: int) -> tuple[tuple[int, int, int, Any], ...]:
+    def slot_delta(sub: int, shift: int, v: Value | None) -> int:
+        return ((0 if v is None else values(v)) - ((sub >> shift) & vmask)) << shift
+
+    specials: list[tuple[int, State, tuple[tuple[int, Value | None], ...]]] = []
+
+    def comp_moves(i: int, sub: int) -> tuple[tuple[int, int, int, int], ...]:
+        """Component ``i``'s moves where its fields are ``sub``: ``(label, delta,
+        urgency, special)``; ``special`` >= 0 numbers a move that ends the component
+        (its target is settled by :func:`special`, ``delta`` is then that of the
+        external slots alone)."""
         code = comp_code(sub, i)
         cs = tables[i].items[code]
         if cs[0] is ENDED:
             return ()
         vals = tuple([items[(sub >> s) & vmask] for _, _, s in where[i]])
-        out: list[tuple[int, int, int, Any]] = []
+        out: list[tuple[int, int, int, int]] = []
         for lab, ns, own_changes, up, urg in root._component_moves(i, cs, vals, ctx):
-            if ns[0] is ENDED:
-                out.append((label(lab), 0, urg, (ns, own_changes, up)))  # settled in special()
-                continue
-            delta = (tables[i](ns) - code) << comp_shift[i]
-            for k, v in own_changes:
-                old = (sub >> own_shift[k]) & vmask
-                delta += ((0 if v is None else values(v)) - old) << own_shift[k]
+            delta = 0
             for p, v in up:
-                j = port_index[p]
-                old = (sub >> ext_shift[j]) & vmask
-                delta += ((0 if v is None else values(v)) - old) << ext_shift[j]
-            out.append((label(lab), delta, urg, None))
+                delta += slot_delta(sub, ext_shift[port_index[p]], v)
+            if ns[0] is ENDED:
+                out.append((label(lab), delta, urg, len(specials)))
+                specials.append((i, ns, own_changes))
+                continue
+            delta += (tables[i](ns) - code) << comp_shift[i]
+            for k, v in own_changes:
+                delta += slot_delta(sub, own_shift[k], v)
+            out.append((label(lab), delta, urg, -1))
         return tuple(out)
 
-    def special(key: int, i: int, how: tuple[State, Any, Any]) -> int:
-        ns, own_changes, up = how
-        ts = decode_ts(key)
-        comps, slots = ts[1], ts[2]
-        were = frozenset(k for k, c in enumerate(comps) if c[0] is ENDED)
-        if own_changes:
-            ls = list(slots)
-            for k, v in own_changes:
-                ls[k] = v
-            slots = tuple(ls)
-        new = root._settle((*comps[:i], ns, *comps[i + 1:]), slots, were, ctx)
-        ext = ext_slots(key)
-        if up:
-            le = list(ext)
-            for p, v in up:
-                le[port_index[p]] = v
-            ext = tuple(le)
-        return encode((new, ext))
+    extmask = (1 << rest) - 2  # the external slots' fields
+    settled: dict[tuple[int, int], int] = {}
+
+    def special(key: int, n: int) -> int:
+        """The key, but its external slots, after special move ``n`` from ``key``: the
+        composition reacts to the end of a component (it depends on nothing else)."""
+        high = key >> rest
+        found = settled.get((high, n))
+        if found is None:
+            i, ns, own_changes = specials[n]
+            ts = decode_ts(key)
+            comps, slots = ts[1], ts[2]
+            were = frozenset(k for k, c in enumerate(comps) if c[0] is ENDED)
+            if own_changes:
+                ls = list(slots)
+                for k, v in own_changes:
+                    ls[k] = v
+                slots = tuple(ls)
+            new = root._settle((*comps[:i], ns, *comps[i + 1:]), slots, were, ctx)
+            found = settled[(high, n)] = encode((new, empty))
+        return found
+
+    empty: tuple[Value | None, ...] = (None,) * nports
+    ticked: dict[int, list[int]] = {}
+
+    def tick(key: int) -> list[int]:
+        """The keys, but their external slots, after a tick from ``key``."""
+        high = key >> rest
+        found = ticked.get(high)
+        if found is None:
+            found = ticked[high] = [encode((ns, empty)) for ns in
+                                    root.tick(decode_ts(key), ctx)]
+        return found
 
     group_masks = [field(own_shift[src]) | sum(field(own_shift[t]) for t in targets)
                    for _, src, targets in root.groups]
@@ -317,10 +340,13 @@ def _composition(root: ConcNode, space: Successors, values: _Table,
                     cs = tables[i].items[comp_code(sub, i)]
                     if cs[0] is ENDED or not cs[0].has_refs:
                         cache[sub] = ms
-                for lab, delta, urg, how in ms:
+                for lab, delta, urg, n in ms:
                     if urg != LAZY:
                         urgent = True
-                    push((lab, key + delta if how is None else special(key, i, how)))
+                    if n < 0:
+                        push((lab, key + delta))
+                    else:
+                        push((lab, special(key, n) | ((key & extmask) + delta)))
         except ZeroTimeLoop as e:
             raise RSRuntimeError(e.message) from None
         except RecursionError:
@@ -348,15 +374,15 @@ def _composition(root: ConcNode, space: Successors, values: _Table,
                                            -code << ext_shift[j])
                 push((rm[0], key + rm[1]))
         if timed and not urgent:
-            slots = ext_slots(key)
             try:
-                nexts = root.tick(decode_ts(key), ctx)
+                nexts = tick(key)
             except ZeroTimeLoop as e:
                 raise RSRuntimeError(e.message) from None
             except RecursionError:
                 raise Unexpandable(DEEP) from None
-            for ns in nexts:
-                push((tick_label, encode((ns, slots))))
+            ext = key & extmask
+            for high in nexts:
+                push((tick_label, high | ext))
         return out
 
     return encode, decode, moves
