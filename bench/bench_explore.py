@@ -67,6 +67,12 @@ from pathlib import Path
 TARGET_STATES_PER_SECOND = 50_000
 #: runs with at least this many states count for the PASS/MISS verdict (mid-to-large)
 COUNTED_MIN_STATES = 10_000
+#: runs with at least this many states also measure the bytes per state (tracemalloc)
+MEMORY_MIN_STATES = 100_000
+#: targets at those sizes: this share of SPIN's states/s (no reduction), and bytes
+SPIN_SHARE, MAX_BYTES_PER_STATE = 1 / 8, 200
+#: bytes of one transition in the LTS (source, label, target: int64 each)
+TRANSITION_BYTES = 24
 #: a run that takes longer than this is not repeated
 REPEAT_BELOW_SECONDS = 2.0
 DOMAIN = (0, 1)
@@ -272,11 +278,13 @@ def run_measured(cmd: list[str], cwd: Path | None = None, timeout: float = 3600)
 
 
 # ------------------------------------------------------------------ our explorer
-def child(family: str, n: int) -> int:
+def child(family: str, n: int, memory: bool = False) -> int:
     """Explore one case in this (fresh) process; print the figures as one JSON line.
 
     ``cpu``/``seconds``: CPU and wall seconds of the search alone (``explore``), as the
-    explorer reports them; ``prep``: parse, check and compile (CPU seconds)."""
+    explorer reports them; ``prep``: parse, check and compile (CPU seconds).
+    ``memory``: trace the allocations of the search (``tracemalloc``, which slows it:
+    the times of such a run are not reported) and give their peak in ``peak_bytes``."""
     from robotschemas.loader import resolve_target
     from robotschemas.semantics.compile import Compiler
     from robotschemas.semantics.explore import explore
@@ -288,21 +296,27 @@ def child(family: str, n: int) -> int:
     model, t = resolve_target(parse_program(text, f"{family}_{n}.rs"), None, term)
     compiler = Compiler(model)
     node = compiler.term(t)
+    if memory:
+        import tracemalloc
+
+        tracemalloc.start()
     c1 = time.process_time()
     r = explore(node, model, compiler=compiler, timed=fam.timed, max_states=50_000_000,
                 max_live=None)
     c2 = time.process_time()
-    print(json.dumps({
-        "states": r.lts.num_states, "transitions": r.lts.num_transitions,
-        "complete": r.complete, "seconds": r.seconds, "cpu": c2 - c1, "prep": c1 - c0,
-    }))
+    fig = {"states": r.lts.num_states, "transitions": r.lts.num_transitions,
+           "complete": r.complete, "seconds": r.seconds, "cpu": c2 - c1, "prep": c1 - c0}
+    if memory:
+        fig["peak_bytes"] = tracemalloc.get_traced_memory()[1]
+    print(json.dumps(fig))
     return 0
 
 
-def run_ours(family: str, n: int) -> dict[str, float]:
-    """One exploration in a fresh subprocess, with that process's CPU time and peak RSS."""
+def run_ours(family: str, n: int, memory: bool = False) -> dict[str, float]:
+    """One exploration in a fresh subprocess, with that process's CPU time and peak RSS
+    (``memory``: with the peak of the search's allocations, see :func:`child`)."""
     ran = run_measured([sys.executable, str(Path(__file__).resolve()), "--child", family,
-                        str(n)])
+                        str(n), *(["--memory"] if memory else [])])
     if ran.code != 0:
         raise RuntimeError(f"explorer child failed for {family} N={n}:\n{ran.err.strip()}")
     fig: dict[str, float] = json.loads(ran.out.strip().splitlines()[-1])
@@ -325,8 +339,18 @@ def _median_runs(first: dict[str, float], again: Callable[[], dict[str, float]],
 
 
 def measure_ours(family: str, n: int, repeat: int) -> dict[str, float]:
-    return _median_runs(run_ours(family, n), lambda: run_ours(family, n), repeat,
-                        ("seconds", "cpu", "prep", "process_cpu", "process_wall", "peak_mb"))
+    fig = _median_runs(run_ours(family, n), lambda: run_ours(family, n), repeat,
+                       ("seconds", "cpu", "prep", "process_cpu", "process_wall", "peak_mb"))
+    if fig["states"] >= MEMORY_MIN_STATES:
+        fig["peak_bytes"] = run_ours(family, n, memory=True)["peak_bytes"]
+    return fig
+
+
+def bytes_per_state(fig: dict[str, float]) -> tuple[float, float]:
+    """Peak bytes of the search per state, with and without the LTS's transition
+    arrays (3 x 8 bytes a transition: SPIN keeps no transitions)."""
+    per = fig["peak_bytes"] / fig["states"]
+    return per, per - TRANSITION_BYTES * fig["transitions"] / fig["states"]
 
 
 # ------------------------------------------------------------------------- SPIN
@@ -457,8 +481,9 @@ def rate(fig: dict[str, float]) -> float:
     return fig["states"] / max(fig["cpu"], 1e-9)
 
 
-HEADERS = ("N", "states", "trans", "s", "wall s", "states/s", "peak MB", "SPIN st",
-           "SPIN s", "SPIN MB", "ours/SPIN", "incl.build", "POR st", "POR s")
+HEADERS = ("N", "states", "trans", "s", "wall s", "states/s", "peak MB", "B/st", "B/st-T",
+           "SPIN st", "SPIN s", "SPIN st/s", "SPIN MB", "SPIN B/st", "ours/SPIN",
+           "incl.build", "POR st", "POR s")
 
 
 def print_table(fam: Family, rows: list[dict[str, object]]) -> None:
@@ -470,15 +495,21 @@ def print_table(fam: Family, rows: list[dict[str, object]]) -> None:
         cells = [str(row["n"]), f"{o['states']:,}", f"{o['transitions']:,}",
                  _fmt_s(o["cpu"]), _fmt_s(o["seconds"]), f"{rate(o):,.0f}",
                  f"{o['peak_mb']:.0f}"]
+        if "peak_bytes" in o:
+            cells += [f"{b:.0f}" for b in bytes_per_state(o)]
+        else:
+            cells += ["-", "-"]
         if isinstance(sp, dict):
             nr, por = sp["noreduce"], sp["por"]
             same = "=" if nr["states"] == o["states"] else ""
-            cells += [f"{nr['states']:,}{same}", _fmt_s(nr["cpu"]), f"{nr['peak_mb']:.0f}",
+            cells += [f"{nr['states']:,}{same}", _fmt_s(nr["cpu"]),
+                      f"{nr['states'] / max(nr['cpu'], 1e-9):,.0f}", f"{nr['peak_mb']:.0f}",
+                      f"{nr['memory_mb'] * 2**20 / nr['states']:.0f}",
                       _ratio(o["cpu"], nr["cpu"]),
                       _ratio(o["process_cpu"], nr["build"] + nr["cpu"]),
                       f"{por['states']:,}", _fmt_s(por["cpu"])]
         else:
-            cells += ["-"] * 7
+            cells += ["-"] * 9
         table.append(tuple(cells))
     widths = [max(len(r[i]) for r in table) for i in range(len(HEADERS))]
     print(f"\n{fam.name}: {fam.title}")
@@ -493,9 +524,13 @@ LEGEND = """\
     or interpreter start); wall s: its wall time (Exploration.seconds); states/s:
     states / s; peak MB: ru_maxrss of the exploring subprocess (the whole process:
     interpreter, imports, LTS), via os.wait4.  Median of {repeat} runs below 2 s.
+  B/st: peak bytes allocated by the search (tracemalloc, in a run of its own, from
+    {memory:,} states) per state: the state store, the caches and the LTS;  B/st-T:
+    the same without the LTS's transitions (24 bytes each), which SPIN does not keep.
   SPIN st, SPIN s: pan compiled with -DSAFETY -DNOREDUCE: "states, stored" ("=": equal
     to ours), CPU seconds of ./pan (user + system, start-up included) and its
-    ru_maxrss (the hash table is sized to about twice the state count: -w);
+    ru_maxrss (the hash table is sized to about twice the state count: -w); SPIN
+    st/s: SPIN st / SPIN s; SPIN B/st: pan's "total actual memory usage" per state;
   ours/SPIN: s / SPIN s;  incl.build: CPU of our whole subprocess (interpreter start,
     imports, parse, check, compile, search) / CPU of spin -a + gcc + ./pan;
   POR st, POR s: the same with partial-order reduction (pan compiled with -DSAFETY)."""
@@ -549,10 +584,11 @@ def main(argv: list[str]) -> int:
                     help="cProfile one exploration and stop")
     ap.add_argument("--json", metavar="FILE", help="also write every figure as JSON")
     ap.add_argument("--child", nargs=2, metavar=("FAMILY", "N"), help=argparse.SUPPRESS)
+    ap.add_argument("--memory", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
 
     if args.child:
-        return child(args.child[0], int(args.child[1]))
+        return child(args.child[0], int(args.child[1]), args.memory)
     names = [f.strip() for f in args.families.split(",") if f.strip()]
     unknown = [f for f in names if f not in FAMILIES]
     if unknown:
@@ -581,7 +617,7 @@ def main(argv: list[str]) -> int:
         print(f"  note: {note}")
     elif use_spin:
         print(f"  spin: {spin_version()}; gcc -O2")
-    print(LEGEND.format(repeat=args.repeat))
+    print(LEGEND.format(repeat=args.repeat, memory=MEMORY_MIN_STATES))
 
     results: dict[str, list[dict[str, object]]] = {}
     code = 0
@@ -637,6 +673,21 @@ def main(argv: list[str]) -> int:
         if rates:
             print(f"  {name}: median {statistics.median(rates):,.0f} states/s over "
                   f"{len(rates)} size(s) with >= {COUNTED_MIN_STATES:,} states")
+    for name, rows in results.items():
+        for row in rows:
+            o, sp = row["ours"], row.get("spin")
+            assert isinstance(o, dict)
+            if o["states"] < MEMORY_MIN_STATES or not isinstance(sp, dict):
+                continue
+            share = rate(o) / (sp["noreduce"]["states"] / max(sp["noreduce"]["cpu"], 1e-9))
+            line = (f"  {name} N={row['n']}: {share:.3f} of SPIN's states/s "
+                    f"({'PASS' if share >= SPIN_SHARE else 'MISS'}: at least 1/8)")
+            if "peak_bytes" in o:
+                per, without = bytes_per_state(o)
+                line += (f"; {per:.0f} bytes/state, {without:.0f} without the transitions "
+                         f"({'PASS' if without < MAX_BYTES_PER_STATE else 'MISS'}: "
+                         f"under {MAX_BYTES_PER_STATE})")
+            print(line)
     if counted:
         med = statistics.median(counted)
         verdict = "PASS" if med >= args.target else "MISS"

@@ -223,10 +223,10 @@ def _bfs(root: K, moves_of: Callable[[K], list[tuple[int, K]]],
     lts = LTS(
         labels=names,
         initial=0,
-        status=np.frombuffer(status, dtype=np.int8).copy(),
-        src=np.frombuffer(src, dtype=np.int64).copy(),
+        status=np.frombuffer(status, dtype=np.int8),  # no copy: the arrays are theirs
+        src=np.frombuffer(src, dtype=np.int64),
         lab=numbers,
-        dst=np.frombuffer(dst, dtype=np.int64).copy(),
+        dst=np.frombuffer(dst, dtype=np.int64),
         complete=complete,
     )
     return (lts, complete, reason, frontier), states
