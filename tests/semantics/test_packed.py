@@ -15,9 +15,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from robotschemas.loader import resolve_target
+from robotschemas.semantics import packed
 from robotschemas.semantics.compile import Compiler
 from robotschemas.semantics.explore import Exploration, explore
-from robotschemas.semantics import packed
 from robotschemas.strategies import closed_terms
 from robotschemas.syntax import ast as A
 from robotschemas.syntax.parser import parse_program, parse_term
@@ -29,12 +29,12 @@ PORTS = "port a, b, x, y\n"
 def _both(program: str, term: A.Term | str, timed: bool, **options: object
           ) -> tuple[Exploration, Exploration]:
     out = []
-    for packed in (True, False):
+    for use_packed in (True, False):
         model, t = resolve_target(parse_program(program, "t.rs"), None,
                                   term if isinstance(term, str) else format_term(term))
         compiler = Compiler(model)
         out.append(explore(compiler.term(t), model, timed=timed, compiler=compiler,
-                           packed=packed, **options))  # type: ignore[arg-type]
+                           packed=use_packed, **options))  # type: ignore[arg-type]
     return out[0], out[1]
 
 

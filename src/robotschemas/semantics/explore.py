@@ -53,7 +53,8 @@ from .successors import (
     successors,
 )
 
-__all__ = ["CREATING", "DEEP", "Exploration", "PackedStates", "Successors", "Unexpandable",
+__all__ = ["CREATING", "DEEP", "Exploration", "Move", "PackedStates", "RootState", "Successors",
+           "Unexpandable",
            "describe_root", "explore", "root_status", "successors"]
 
 Progress = Callable[[int, int, int], None]  # states, transitions, frontier
