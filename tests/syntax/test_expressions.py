@@ -96,7 +96,10 @@ def test_format_value() -> None:
     ("5 % 0", "modulo by zero", "5 % 0"),
     ("0 ^ -1", "division by zero (0 to a negative power)", "0 ^ -1"),
     ("2 ^ 20000", "exponent too large", "2 ^ 20000"),
-    ("(999 ^ 9999) ^ 9999", "number too large", "(999 ^ 9999) ^ 9999"),
+    ("(9 ^ 4000) ^ 9999", "number too large", "(9 ^ 4000) ^ 9999"),
+    ("1 + 999 ^ 9999", "number too large", "999 ^ 9999"),
+    ("2.5e307 * 10 - 1", "number too large", "2.5e307 * 10"),
+    ("(10 ^ 4000) * (10 ^ 4000)", "number too large", "(10 ^ 4000) * (10 ^ 4000)"),
     ("(-8) ^ 0.5", "negative number to a fractional power", "(-8) ^ 0.5"),
     ("1 + zz", "unbound name 'zz'", "zz"),
     ('1 + "a"', "'+' needs numbers, got number and string", '1 + "a"'),
@@ -128,7 +131,7 @@ def test_the_evaluator_never_uses_python_eval() -> None:
 # ------------------------------------------------------------------------ laws
 
 def reference(e: A.Expr, env: dict[str, int]) -> int | float | None:
-    """Python's own arithmetic, as the SPEC's rules describe it (None: must fail)."""
+    """Python's own arithmetic, as docs/language.md section 8 describes it (None: must fail)."""
     if isinstance(e, A.Num):
         return e.value
     if isinstance(e, A.Var):

@@ -14,11 +14,14 @@ from ..syntax.model import Model
 from ..syntax.parser import parse_program
 from ..syntax.printer import format_program
 from .common import (
+    INTERNAL_ERROR,
     CommandError,
     add_importer_options,
     emit_json,
     importer_options,
+    plural,
     print_diagnostics,
+    print_table,
     read_text,
 )
 
@@ -68,7 +71,7 @@ def cmd_check(args: argparse.Namespace) -> int:
         if ok:
             warn = sum(d.severity == "warning" for d in diags)
             extra = f", {warn} warning{'s' * (warn != 1)}" if warn else ""
-            sys.stdout.write(f"{name}: ok ({len(defs)} definitions{extra})\n")
+            sys.stdout.write(f"{name}: ok ({plural(len(defs), 'definition')}{extra})\n")
     return 0 if ok else 2
 
 
@@ -86,7 +89,7 @@ def cmd_fmt(args: argparse.Namespace) -> int:
     text = format_program(program)
     if parse_program(text, name) != program:  # never write something that means else
         raise CommandError("rs: internal error: the formatter changed the program's meaning",
-                           3)
+                           INTERNAL_ERROR)
     if args.check:
         if text != source:
             sys.stderr.write(f"{name}: not in canonical form\n")
@@ -118,21 +121,32 @@ def operators_used(t: A.Term) -> list[str]:
 
 
 def definition_summary(model: Model) -> list[dict[str, Any]]:
+    """One row per definition, restriction and automaton, in file order."""
     rows = []
-    for name in model.definitions():
-        info = model.schemas[name]
-        body = info.body
-        assert body is not None
-        rows.append({
+    for name, info in model.schemas.items():
+        if info.kind not in ("defined", "restriction", "automaton"):
+            continue
+        row: dict[str, Any] = {
             "name": name,
             "kind": info.kind,
             "params": list(info.params),
             "ins": list(info.ins),
             "outs": list(info.outs),
             "results": list(info.result_names),
-            "operators": operators_used(body),
+            "operators": [],
             "line": info.span.line,
-        })
+        }
+        stmt = info.statement
+        if isinstance(stmt, A.AutomatonDecl):
+            moves = [i for i in stmt.items if isinstance(i, A.AutoTransition)]
+            states = {m.source.name for m in moves} | {m.target.name for m in moves}
+            states |= {i.state.name for i in stmt.items if isinstance(i, A.AutoInitial)}
+            row["states"] = len(states)
+            row["transitions"] = len(moves)
+        else:
+            assert info.body is not None
+            row["operators"] = operators_used(info.body)
+        rows.append(row)
     return rows
 
 
@@ -147,12 +161,20 @@ def cmd_defs(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{loaded.path}: {len(rows)} definitions", title_justify="left")
+    automata = sum(r["kind"] == "automaton" for r in rows)
+    title = plural(len(rows) - automata, "definition")
+    if automata:
+        title += f" and {plural(automata, 'automaton')}"
+    table = Table(title=f"{loaded.path}: {title}", title_justify="left")
     for col in ("name", "ports (in | out)", "results", "operators"):
         table.add_column(col)
     for r in rows:
         head = r["name"] + (f"[{', '.join(r['params'])}]" if r["params"] else "")
         ports = f"{', '.join(r['ins']) or '-'} | {', '.join(r['outs']) or '-'}"
-        table.add_row(head, ports, ", ".join(r["results"]) or "-", " ".join(r["operators"]))
-    Console().print(table)
+        what = " ".join(r["operators"])
+        if r["kind"] == "automaton":
+            what = (f"automaton: {plural(r['states'], 'state')}, "
+                    f"{plural(r['transitions'], 'transition')}")
+        table.add_row(head, ports, ", ".join(r["results"]) or "-", what)
+    print_table(Console(), table)
     return 0
