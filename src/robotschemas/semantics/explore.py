@@ -7,9 +7,11 @@ timed mode, ``tick`` when no urgent internal step is enabled (maximal progress).
 states (ok or abort) have no transitions but the environment's reads of what is left
 in their output slots.
 
-:func:`successors` gives that LTS on the fly: the initial state and a function from a
-state to its moves.  :func:`explore` (breadth-first, the whole LTS) and the property
-checker of ``robotschemas.verify`` both use it.
+:func:`successors` (in :mod:`.successors`) gives that LTS on the fly: the initial state
+and a function from a state to its moves.  :func:`explore` (breadth-first, the whole
+LTS) and the property checker of ``robotschemas.verify`` both use it; :func:`explore`
+stores each state as one integer (:mod:`.packed`), which is faster and smaller and gives
+the same LTS, state numbers included.
 
 Bounds: ``max_states`` caps the number of states and ``max_live`` the number of live
 schema instances in one state; reaching either makes the result *incomplete*, and every
