@@ -1,11 +1,7 @@
 """Explore a term's LTS on the fly (docs/semantics.md), within explicit bounds.
 
-A state of the LTS is ``(process state, external slots)``.  Its transitions are the
-process's steps (``tau``, visible transfers ``c.v``), the environment's moves (``p?v``
-writes an empty external input slot, ``q!v`` reads a full external output slot) and, in
-timed mode, ``tick`` when no urgent internal step is enabled (maximal progress).  Ended
-states (ok or abort) have no transitions but the environment's reads of what is left
-in their output slots.
+A state of the LTS is ``(process state, external slots)``; its transitions are those
+of :mod:`.successors` (the process's steps, the environment's moves, ``tick``).
 
 :func:`successors` (in :mod:`.successors`) gives that LTS on the fly: the initial state
 and a function from a state to its moves.  :func:`explore` (breadth-first, the whole
