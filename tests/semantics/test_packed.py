@@ -91,7 +91,7 @@ def parse_term_text(text: str) -> str:
     # EXISTS and Definition 7 sharing: the composition's moves are not its parts' alone
     ("port a, x\nA = IN[a]<v> ; OUT[x, 1]\n", "(A ; EXISTS[A]<s>, A ; NULL)", False),
     # a live-instance bound and a state bound reached
-    ("port a, x\nR = IN[a]<v> ; (R, OUT[x, v])\n", "(R, NULL ; R)", False),
+    ("port a, x\nR = IN[a]<v> : (R, OUT[x, v])\n", "(R, NULL ; R)", False),
 ])
 def test_packed_states_on_chosen_plans(program: str, term: str, timed: bool) -> None:
     a, b = _both(program, term, timed, max_states=3_000, max_live=6)
