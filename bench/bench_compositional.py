@@ -47,12 +47,10 @@ from bench_explore import (
     _reader,
     _relay,
     _writer,
-    ensure_spin,
-    machine,
     pml_pipeline,
+    print_setup,
     rs_pipeline,
     run_measured,
-    spin_version,
 )
 
 __all__ = ["main", "pml_trays", "rs_trays"]
@@ -213,15 +211,8 @@ def main(argv: list[str]) -> int:
         return child(args.child[0], args.child[1], int(args.child[2]))
     began = time.perf_counter()
     print("compositional minimisation vs SPIN (untimed; CPU seconds, peak RSS MB)")
-    for line in machine():
-        print("  " + line)
-    note = None if args.no_spin else ensure_spin()
-    use_spin = not args.no_spin and note is None
-    if note:
-        print(f"  note: {note}")
-    elif use_spin:
-        print(f"  spin: {spin_version()}; gcc -O2 -DSAFETY -DNOREDUCE "
-              f"-DMEMLIM={args.spin_mb}")
+    use_spin = print_setup(args.no_spin, f"gcc -O2 -DSAFETY -DNOREDUCE "
+                                         f"-DMEMLIM={args.spin_mb}")
     print("  states: the compositional LTS; minimal: the explorer's LTS minimised the same "
           "way (where explored); largest: the largest product built; whole: the states "
           "of the plan explored whole (27^N for the pipeline)")

@@ -440,6 +440,19 @@ def measure_spin(model: str, workdir: Path, expected: int, repeat: int
 
 
 # ------------------------------------------------------------------------ report
+def print_setup(no_spin: bool, flags: str) -> bool:
+    """Print the machine and SPIN lines every SPIN benchmark opens with (``flags``: how
+    pan is built and run); whether SPIN is used."""
+    for line in machine():
+        print("  " + line)
+    note = None if no_spin else ensure_spin()
+    if note:
+        print(f"  note: {note}")
+    elif not no_spin:
+        print(f"  spin: {spin_version()}; {flags}")
+    return not no_spin and note is None
+
+
 def machine() -> list[str]:
     cpu = "?"
     try:
@@ -609,14 +622,7 @@ def main(argv: list[str]) -> int:
 
     began = time.perf_counter()
     print("explorer benchmark: our explorer vs SPIN" + (" (--quick)" if args.quick else ""))
-    for line in machine():
-        print("  " + line)
-    note = None if args.no_spin else ensure_spin()
-    use_spin = not args.no_spin and note is None
-    if note:
-        print(f"  note: {note}")
-    elif use_spin:
-        print(f"  spin: {spin_version()}; gcc -O2")
+    use_spin = print_setup(args.no_spin, "gcc -O2")
     print(LEGEND.format(repeat=args.repeat, memory=MEMORY_MIN_STATES))
 
     results: dict[str, list[dict[str, object]]] = {}

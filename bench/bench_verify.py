@@ -47,7 +47,7 @@ if __package__ in (None, ""):  # run as a script: make `bench` importable
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from bench._promela_ltl import MODELS, check_with_spin
-from bench.bench_explore import FAMILIES, ensure_spin, machine, run_measured, spin_version
+from bench.bench_explore import FAMILIES, print_setup, run_measured
 
 TARGET_RATIO = 0.1
 #: checks with at least this many product states (ours) count for the verdict: below
@@ -164,14 +164,7 @@ def main(argv: list[str]) -> int:
     began = time.perf_counter()
     print("verify benchmark: rs verify vs SPIN (pan -a, no partial-order reduction)"
           + (" (--quick)" if args.quick else ""))
-    for line in machine():
-        print("  " + line)
-    note = None if args.no_spin else ensure_spin()
-    use_spin = not args.no_spin and note is None
-    if note:
-        print(f"  note: {note}")
-    elif use_spin:
-        print(f"  spin: {spin_version()}; gcc -O2 -DNOREDUCE; pan -a")
+    use_spin = print_setup(args.no_spin, "gcc -O2 -DNOREDUCE; pan -a")
     print("  states: product states visited (SPIN: 'states, stored'); s: CPU seconds of "
           "the search (ours) or of pan; B/state: our peak RSS above a child that stops "
           f"before the check, per product state; median of {args.repeat} runs")

@@ -4,8 +4,9 @@ Exit codes: 0 success (or "equal", "holds"), 1 a negative answer (``fmt --check`
 change the file, ``equal`` says not equal, ``verify`` finds a violation), 2 errors in the
 input or misuse of the command, 3 no answer reached by a command that answers one
 question (a bound or ``--timeout`` was hit, or ``equal --algebraic`` could not decide;
-``analyze`` and ``lts`` report their open answers as inconclusive and exit 0), 130 interrupted, 70 an internal error (a bug: please
-report it; 70 is EX_SOFTWARE of sysexits.h).  No Python traceback reaches the user.
+``analyze`` and ``lts`` report their open answers as inconclusive and exit 0),
+130 interrupted, 70 an internal error (a bug: please report it; 70 is EX_SOFTWARE of
+sysexits.h).  No Python traceback reaches the user.
 """
 
 from __future__ import annotations
