@@ -48,6 +48,11 @@ def canonical(events: list[dict[str, Any]]) -> list[dict[str, Any]]:
     out = []
     for e in events:
         c = {k: v for k, v in e.items() if k != "node"}
+        if c["kind"] == "stop":
+            # why the run ended is explained from the coordinator, which sees a remote
+            # instance end but not what inside it decided that: the chain starts at
+            # the remote instance (docs/distributed.md); the status must agree
+            c.pop("reason", None)
         for key in ("id", "parent", "by"):
             if key in c:
                 c[key] = n(c[key])

@@ -162,3 +162,20 @@ def test_a_deployment_line_places_and_the_command_line_overrides_it(
     moved = cluster.run(src, "Pipe", place={"Relay": "w3"})
     assert {e["node"] for e in moved.trace.of_kind("read") if e["port"] == "x"} == {"w3"}
     assert outcome(by_line) == outcome(moved) == outcome(run(RELAY, "Pipe", schemas=SCHEMAS))
+
+
+def test_a_run_decided_by_a_remote_instance_names_it_and_its_node(
+        cluster: LocalCluster) -> None:
+    # the end of the plan is decided by the Button, placed on w1: the explanation of
+    # the end names the remote instance, its schema and its node
+    src = ALARM_RS.read_text(encoding="utf-8")
+    opts: dict[str, Any] = {"inputs": ["press=1@30"]}
+    one = run(src, "Alarm", schemas=ALARM_SCHEMAS, **opts)
+    two = cluster.run(src, "Alarm", place={"Button": "w1", "Ring": "w2"},
+                      schema_paths=[ALARM_SCHEMAS], **opts)
+    assert outcome(two) == outcome(one)
+    assert one.cause is not None and two.cause is not None
+    assert one.cause["by"]["schema"] == "Button" and one.cause["by"]["kind"] == "python"
+    by = two.cause["by"]
+    assert (by["schema"], by["kind"], by["node"]) == ("Button", "remote", "w1"), two.cause
+    assert "Button" in two.reason

@@ -118,8 +118,13 @@ class Holding:
     pending: list[Proc]
     dirty: list[Any]
     _victims: list[list[int]]
+    realtime: bool
+    clock: Any
 
     if TYPE_CHECKING:  # provided by the node kernel or another of its parts
+        def now(self) -> float:
+            ...
+
         def call(self, dest: str, kind: str, body: dict[str, Any]) -> dict[str, Any]:
             ...
 
@@ -159,7 +164,7 @@ class Holding:
                or n not in self.base_env}
         body = {"id": proc.id, "site": bp.site, "ports": ports, "env": env,
                 "depth": proc.depth, "hidden": proc.cx.hidden, "owner": proc.cx.owner,
-                "z": self.zdepth}
+                "z": self.zdepth, "t": self.now()}
         self.remote[proc.id] = proc
         try:
             answer = self.call(bp.node, "create", body)
@@ -227,6 +232,8 @@ class Holding:
         body = msg[3]
         key = body["id"]
         bp = self.placement.local[body["site"]]
+        if self.realtime:  # never stamp the instance's events before its creation
+            self.clock.not_before = max(self.clock.not_before, float(body.get("t", 0.0)))
         adopted = Adopted(self, key, msg[2], body["depth"] - 1)
         ports: dict[str, Slot] = {}
         for mine, (home, idx, reads) in body["ports"].items():

@@ -20,6 +20,7 @@ from ..errors import RSError
 from ..expressions import Value
 from ..kernel._plan import compile_plan
 from ..kernel._trace import Trace
+from ..kernel._why import who_text
 from ..kernel.api import SchemaSet, load_schemas
 from ..kernel.run import RunResult, run_header, scripted_inputs
 from ..loader import read_source, resolve_target
@@ -132,8 +133,8 @@ def run_distributed(program: str, name: str | None = None, *, term: str | None =
             for n in [COORDINATOR, *nodes]]
         header["placement"] = describe_placement(placed)
         events = assemble(k.trace, k.splices, late, COORDINATOR, by_time=realtime)
-        errors = [{"id": e["id"], "message": e["message"], "node": e["node"]}
-                  for e in events if e["kind"] == "error"]
+        made = {c["id"]: c for c in events if c["kind"] == "create"}
+        errors = [_said(e, made) for e in events if e["kind"] == "error"]
         return RunResult(
             status=k.status, time=k.end_time, bindings=dict(k.final_binds),
             trace=Trace(header, events=events),
@@ -142,7 +143,8 @@ def run_distributed(program: str, name: str | None = None, *, term: str | None =
             warnings=[*warnings, *plan.warnings],
             tasks_created=k.tasks_created + sum(s.get("tasks_created", 0) for s in stats),
             tasks_alive=len(k.live_tasks) + sum(s.get("tasks_alive", 0) for s in stats),
-            world=k.world, task_ends=dict(k.task_ends))
+            world=k.world, task_ends=dict(k.task_ends), cause=k.cause,
+            notes=[_said(e, made) for e in events if e["kind"] == "note"])
     finally:
         net.close()
         if workers is not None:
@@ -189,3 +191,13 @@ def _finish(k: NodeKernel, nodes: list[str]) -> tuple[list[dict[str, Any]],
         if msg[3].get("problem"):
             raise RSError(f"node {n} failed: {msg[3]['problem']}")
     return late, stats
+
+
+def _said(e: dict[str, Any], made: dict[int, dict[str, Any]]) -> dict[str, Any]:
+    """A note or an error of a distributed run as the result lists it (as one process
+    lists them: ``who`` names the instance, from its creation event, and its node)."""
+    c = made.get(e["id"])
+    who = None if c is None else {"id": e["id"], "label": c["label"], "schema": c["name"],
+                                  "kind": "python", "node": e["node"]}
+    return {"id": e["id"], "time": e["t"], "message": e["message"], "who": who,
+            "node": e["node"], "text": who_text(who, e["message"])}

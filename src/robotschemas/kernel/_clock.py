@@ -211,6 +211,9 @@ class Clock:
         self.jumped: Callable[[], None] | None = None  # told when virtual time moves
         self.barrier: Barrier | None = None  # distributed, virtual time: asked when idle
         self.tick_limit: int | None = None  # distributed, real time: the last tick told
+        #: distributed, real time: the holder's time of the latest instance created here
+        #: (a worker's clock may lag behind its holder's; no event is stamped before it)
+        self.not_before = 0.0
         selector.clock = self
         if isinstance(loop, VirtualEventLoop):
             loop.clock = self
@@ -226,10 +229,10 @@ class Clock:
         raw = self.raw()
         lt = self.last_tick
         if raw < lt:
-            return float(lt)
-        if raw >= lt + 1:
-            return math.nextafter(lt + 1.0, -math.inf)
-        return raw
+            raw = float(lt)
+        elif raw >= lt + 1:
+            raw = math.nextafter(lt + 1.0, -math.inf)
+        return raw if raw >= self.not_before else self.not_before
 
     def to_loop(self, units: float) -> float:
         return self.t0 + units * self.scale

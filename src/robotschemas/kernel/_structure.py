@@ -50,12 +50,16 @@ def structure_problem(events: list[dict[str, Any]], header: dict[str, Any], mode
     ended: set[int] = set()
     pending: list[tuple[int, float, set[int]]] = []  # kills: (event, time, victims left)
     last = -math.inf
+    # in real time a kill and its victims' ends are stamped by the clock as they happen
+    # (on several nodes, a message apart): "at once" is then within the time unit
+    realtime = header.get("clock") == "realtime"
     for i, e in enumerate(events):
         kind, t = e["kind"], float(e["t"])
         if t < last - 1e-9:
             return i, f"time goes back from t={last:g} to t={t:g}"
         last = t
-        if pending and pending[0][1] < t - 1e-9:
+        if pending and (math.floor(t) > math.floor(pending[0][1]) if realtime
+                        else pending[0][1] < t - 1e-9):
             _, when, left = pending[0]
             return i, (f"the kill at t={when:g} did not end {_ids(left)} at once")
         pid: int = e.get("id") or 0

@@ -89,6 +89,11 @@ def describe_part(p: Proc) -> dict[str, Any]:
         return {"id": p.id, "label": describe(p), "schema": bp.schema, "kind": kind}
     if isinstance(p, RefProc):
         return {"op": "shared", "label": str(bp.text)}
+    node = getattr(bp, "node", None)
+    if p.id and node is not None and getattr(bp, "schema", None) is not None:
+        # an instance placed on another node (the distributed kernel's stand-in)
+        return {"id": p.id, "label": describe(p), "schema": bp.schema, "kind": "remote",
+                "node": str(node)}
     if p.id:
         label = bp.label_for(p.value) if getattr(bp, "name", "") == "OUT" and \
             hasattr(p, "value") else describe(p)
