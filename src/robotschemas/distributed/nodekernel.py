@@ -113,13 +113,7 @@ class NodeKernel(Holding, TimeKeeping, Kernel):
             loop.call_later(EVENT_PERIOD, self._send_events)
         else:
             self.clock.t0 = loop.time()
-        factory = self.schemas.world
-        if factory is not None:
-            try:
-                self.world = factory.fn(self.world_rng)
-            except Exception as e:
-                raise RSError(f"the world ({factory.where}) failed on node {self.node}: "
-                              f"{type(e).__name__}: {e}") from None
+        self.start_world(f" on node {self.node}")
         self.clock.host = self
         await self.done
         await self._end_tasks()

@@ -158,16 +158,21 @@ class Kernel(Settling, Recording, Stepping):
         if self._crash is not None:
             raise self._crash
 
-    async def _main(self) -> None:
-        loop = self.loop
-        self.clock.t0 = loop.time()
+    def start_world(self, where: str = "") -> None:
+        """Make the run's world with the schemas' world factory, if they have one (an
+        error in it stops the run; ``where`` says on which node)."""
         factory = self.schemas.world
         if factory is not None:
             try:
                 self.world = factory.fn(self.world_rng)
             except Exception as e:
-                raise RSError(f"the world ({factory.where}) failed: {type(e).__name__}: "
-                              f"{e}") from None
+                raise RSError(f"the world ({factory.where}) failed{where}: "
+                              f"{type(e).__name__}: {e}") from None
+
+    async def _main(self) -> None:
+        loop = self.loop
+        self.clock.t0 = loop.time()
+        self.start_world()
         plan = self.plan
         self.top = {p: Slot(p) for p in (*plan.ins, *plan.outs)}
         self._readers = [OutputReader(self, self.top[q], q) for q in plan.outs]
