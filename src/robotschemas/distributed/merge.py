@@ -54,27 +54,11 @@ def assemble(flat: list[Any], splices: Sequence[tuple[int, list[dict[str, Any]]]
     out.extend(late)
     out = _patched(out)
     if by_time:
-        _not_before_creation(out)
         stop = out.pop() if out and out[-1]["kind"] == "stop" else None
         out.sort(key=lambda e: e["t"])
         if stop is not None:
             out.append(stop)
     return out
-
-
-#: how far below a tick a worker's clock may read for an instance created at that tick
-SKEW = 1e-6
-
-
-def _not_before_creation(events: list[dict[str, Any]]) -> None:
-    """In real time a worker's clock can read just below the tick at which the holder
-    created an instance there (it has not taken that tick yet): its events are stamped
-    at the creation's time instead, as the ticks are the coordinator's."""
-    made = {e["id"]: float(e["t"]) for e in events if e["kind"] == "create"}
-    for e in events:
-        t0 = made.get(e.get("id", 0)) if e["kind"] != "create" else None
-        if t0 is not None and t0 - SKEW < float(e["t"]) < t0:
-            e["t"] = t0
 
 
 def _patched(events: list[dict[str, Any]]) -> list[dict[str, Any]]:
